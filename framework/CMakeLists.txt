@@ -1,0 +1,36 @@
+# The framework library: interfaces, plugin loader, experiment config, autodiff,
+# runtime. Plugins and programs link to it; it links to no plugin.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/ho2/version.hpp @ONLY)
+
+file(GLOB_RECURSE framework_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(ho2_framework SHARED ${framework_sources})
+add_library(ho2::framework ALIAS ho2_framework)
+set_target_properties(ho2_framework PROPERTIES OUTPUT_NAME ho2 EXPORT_NAME framework
+                                               VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(ho2_framework PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(ho2_framework PUBLIC cxx_std_20)
+# Boost 1.74 ships Boost.DLL header-only; std::filesystem replaces Boost.Filesystem.
+target_compile_definitions(ho2_framework PUBLIC BOOST_DLL_USE_STD_FS)
+target_link_libraries(ho2_framework
+  PUBLIC Eigen3::Eigen Boost::headers OpenMP::OpenMP_CXX Threads::Threads ${CMAKE_DL_LIBS}
+  PRIVATE tomlplusplus::tomlplusplus)
+# Where discovery looks after [plugins] paths and HO2_PLUGIN_PATH.
+target_compile_definitions(ho2_framework PRIVATE
+  HO2_BUILD_PLUGIN_DIR="${HO2_PLUGIN_OUTPUT_DIR}"
+  HO2_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/ho2/plugins")
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(cli_sources)
+  add_executable(ho2_cli ${cli_sources})
+  set_target_properties(ho2_cli PROPERTIES OUTPUT_NAME ho2)
+  target_link_libraries(ho2_cli PRIVATE ho2_framework CLI11::CLI11)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+
+include(Ho2Install)

@@ -1,0 +1,47 @@
+# Finds the Debian 12 packages the project is built from. A missing package stops
+# the configure step and names the apt package that provides it.
+include_guard(GLOBAL)
+find_package(PkgConfig QUIET)
+
+function(ho2_require found what apt_package)
+  if(NOT ${found})
+    message(FATAL_ERROR "${what} was not found. Install it with:\n  sudo apt-get install ${apt_package}\n"
+                        "(./ho2.sh does this for you).")
+  endif()
+endfunction()
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+ho2_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
+
+find_package(Boost 1.74 QUIET COMPONENTS filesystem)
+ho2_require(Boost_FOUND "Boost 1.74 (Boost.DLL, Boost.Filesystem)" "libboost-dev libboost-filesystem-dev")
+
+find_package(tomlplusplus 3.3 QUIET)
+if(NOT tomlplusplus_FOUND AND PkgConfig_FOUND)
+  pkg_check_modules(TOMLPP QUIET IMPORTED_TARGET tomlplusplus>=3.3)
+  if(TOMLPP_FOUND)
+    add_library(tomlplusplus::tomlplusplus ALIAS PkgConfig::TOMLPP)
+    set(tomlplusplus_FOUND TRUE)
+  endif()
+endif()
+ho2_require(tomlplusplus_FOUND "toml++ 3.3" libtomlplusplus-dev)
+
+find_package(OpenMP QUIET COMPONENTS CXX)
+ho2_require(OpenMP_CXX_FOUND "OpenMP for C++ (libgomp)" libgomp1)
+
+find_package(Threads REQUIRED)
+
+# Needed by the project's own programs, tests and physics plugins (not by an
+# out-of-tree plugin built against the installed package).
+if(NOT HO2_PACKAGE_CONSUMER)
+  find_package(CLI11 2.1 QUIET)
+  ho2_require(CLI11_FOUND "CLI11 (command-line parsing for the ho2 program)" libcli11-dev)
+  find_package(doctest 2.4 QUIET)
+  ho2_require(doctest_FOUND "doctest (unit tests)" doctest-dev)
+  find_package(mujoco 2.2 QUIET)
+  ho2_require(mujoco_FOUND "MuJoCo 2.2.2" libmujoco-dev)
+  find_package(Bullet 3.24 QUIET)
+  ho2_require(BULLET_FOUND "Bullet 3.24" libbullet-dev)
+  find_package(PNG QUIET)
+  ho2_require(PNG_FOUND "libpng (PNG plots)" libpng-dev)
+endif()

@@ -1,0 +1,10 @@
+# Compiler flags shared by every target of the project (and by out-of-tree
+# plugins, through the exported package).
+set(HO2_WARNING_FLAGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(${HO2_WARNING_FLAGS})
+  add_compile_options($<$<CONFIG:Release>:-O3>)
+  if(HO2_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
