@@ -1,0 +1,84 @@
+// Matrix product, bias add and transpose: the dense-layer kernels. Products go
+// through Eigen's (OpenMP-threaded) GEMM with .noalias() so no temporaries appear.
+#include "ho2/ad/ops.hpp"
+#include "ho2/ad/parallel.hpp"
+
+#include <stdexcept>
+
+namespace ho2 {
+namespace {
+
+template <class T>
+void matmul_backward(BasicTape<T>& tape, int id) {
+  const detail::Node<T>& n = tape.node(id);
+  const int a = n.inputs[0], b = n.inputs[1];
+  if (tape.node(a).requires_grad) tape.grad_buffer(a).noalias() += n.grad * tape.value(b).transpose();
+  if (tape.node(b).requires_grad) tape.grad_buffer(b).noalias() += tape.value(a).transpose() * n.grad;
+}
+
+template <class T>
+void add_bias_backward(BasicTape<T>& tape, int id) {
+  const detail::Node<T>& n = tape.node(id);
+  const int x = n.inputs[0], b = n.inputs[1];
+  if (tape.node(x).requires_grad) {
+    MatrixT<T>& gx = tape.grad_buffer(x);
+    detail::parallel_rows(gx.rows(), gx.cols(), [&](Eigen::Index s, Eigen::Index c) {
+      gx.middleRows(s, c) += n.grad.middleRows(s, c);
+    });
+  }
+  if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.grad.colwise().sum();
+}
+
+template <class T>
+void transpose_backward(BasicTape<T>& tape, int id) {
+  const detail::Node<T>& n = tape.node(id);
+  if (tape.node(n.inputs[0]).requires_grad) tape.grad_buffer(n.inputs[0]) += n.grad.transpose();
+}
+
+}  // namespace
+
+template <class T>
+BasicVar<T> matmul(BasicVar<T> a, BasicVar<T> b) {
+  BasicTape<T>& tape = *a.tape;
+  if (b.tape != a.tape) throw std::invalid_argument("ad: matmul: Vars on different tapes");
+  const MatrixT<T>& av = tape.value(a.id);
+  const MatrixT<T>& bv = tape.value(b.id);
+  if (av.cols() != bv.rows()) throw std::invalid_argument("ad: matmul: inner dimensions differ");
+  detail::Node<T>& n = tape.push_node(&matmul_backward<T>, {a.id, b.id});
+  n.value.resize(av.rows(), bv.cols());
+  n.value.noalias() = av * bv;
+  return tape.last();
+}
+
+template <class T>
+BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b) {
+  BasicTape<T>& tape = *x.tape;
+  if (b.tape != x.tape) throw std::invalid_argument("ad: add_bias: Vars on different tapes");
+  const MatrixT<T>& xv = tape.value(x.id);
+  const MatrixT<T>& bv = tape.value(b.id);
+  if (bv.rows() != 1 || bv.cols() != xv.cols()) throw std::invalid_argument("ad: add_bias: bias must be 1 x cols(x)");
+  detail::Node<T>& n = tape.push_node(&add_bias_backward<T>, {x.id, b.id});
+  n.value.resize(xv.rows(), xv.cols());
+  detail::parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index s, Eigen::Index c) {
+    n.value.middleRows(s, c) = xv.middleRows(s, c).rowwise() + bv.row(0);
+  });
+  return tape.last();
+}
+
+template <class T>
+BasicVar<T> transpose(BasicVar<T> x) {
+  BasicTape<T>& tape = *x.tape;
+  detail::Node<T>& n = tape.push_node(&transpose_backward<T>, {x.id});
+  n.value = tape.value(x.id).transpose();
+  return tape.last();
+}
+
+#define HO2_INSTANTIATE(T)                                   \
+  template BasicVar<T> matmul(BasicVar<T>, BasicVar<T>);     \
+  template BasicVar<T> add_bias(BasicVar<T>, BasicVar<T>);   \
+  template BasicVar<T> transpose(BasicVar<T>);
+HO2_INSTANTIATE(float)
+HO2_INSTANTIATE(double)
+#undef HO2_INSTANTIATE
+
+}  // namespace ho2

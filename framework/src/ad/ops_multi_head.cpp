@@ -1,0 +1,93 @@
+// Per-row multi-head linear layer. Rows are grouped by head (a counting sort), each
+// group runs as one GEMM against its head's weights, and results are scattered back:
+// the cost is that of a single head, not H heads.
+#include "ho2/ad/ops.hpp"
+
+#include <stdexcept>
+
+namespace ho2 {
+namespace {
+
+using Eigen::Index;
+
+// Node data: index = rows in head-grouped order, index2 = H + 1 group offsets,
+// aux = x rows in grouped order (kept for dW), i0 = input width. Scratch of constant
+// shape: aux3 = outputs (forward) or output gradients (backward) in grouped order,
+// aux2 = dx in grouped order.
+template <class T>
+void multi_head_backward(BasicTape<T>& tape, int id) {
+  detail::Node<T>& n = tape.node(id);
+  const int x = n.inputs[0], w = n.inputs[1], b = n.inputs[2];
+  const Index in = n.i0;
+  const Index heads = static_cast<Index>(n.index2.size()) - 1;
+  // Gradient rows in grouped order (aux3), dx rows in grouped order (aux2).
+  n.aux3.resize(n.grad.rows(), n.grad.cols());
+  for (std::size_t k = 0; k < n.index.size(); ++k) n.aux3.row(static_cast<Index>(k)) = n.grad.row(n.index[k]);
+  n.aux2.resize(n.aux.rows(), n.aux.cols());
+  const MatrixT<T>& wv = tape.value(w);
+  for (Index h = 0; h < heads; ++h) {
+    const Index begin = n.index2[static_cast<std::size_t>(h)];
+    const Index count = n.index2[static_cast<std::size_t>(h) + 1] - begin;
+    if (count == 0) continue;
+    const auto gy = n.aux3.middleRows(begin, count);
+    if (tape.node(w).requires_grad)
+      tape.grad_buffer(w).middleRows(h * in, in).noalias() += n.aux.middleRows(begin, count).transpose() * gy;
+    if (tape.node(b).requires_grad) tape.grad_buffer(b).row(h) += gy.colwise().sum();
+    if (tape.node(x).requires_grad)
+      n.aux2.middleRows(begin, count).noalias() = gy * wv.middleRows(h * in, in).transpose();
+  }
+  if (!tape.node(x).requires_grad) return;
+  MatrixT<T>& gx = tape.grad_buffer(x);
+  for (std::size_t k = 0; k < n.index.size(); ++k) gx.row(n.index[k]) += n.aux2.row(static_cast<Index>(k));
+}
+
+}  // namespace
+
+template <class T>
+BasicVar<T> multi_head_linear(BasicVar<T> x, BasicVar<T> weight, BasicVar<T> bias, std::span<const int> head) {
+  BasicTape<T>& tape = *x.tape;
+  if (weight.tape != x.tape || bias.tape != x.tape)
+    throw std::invalid_argument("ad: multi_head_linear: Vars on different tapes");
+  const MatrixT<T>& xv = tape.value(x.id);
+  const MatrixT<T>& wv = tape.value(weight.id);
+  const MatrixT<T>& bv = tape.value(bias.id);
+  const Index rows = xv.rows(), in = xv.cols(), heads = bv.rows(), out = bv.cols();
+  if (wv.rows() != heads * in || wv.cols() != out)
+    throw std::invalid_argument("ad: multi_head_linear: weight must be (H * in) x out with bias H x out");
+  if (static_cast<Index>(head.size()) != rows) throw std::invalid_argument("ad: multi_head_linear: one head per row needed");
+  for (int h : head)
+    if (h < 0 || h >= heads) throw std::invalid_argument("ad: multi_head_linear: head index out of range");
+
+  detail::Node<T>& n = tape.push_node(&multi_head_backward<T>, {x.id, weight.id, bias.id});
+  n.i0 = static_cast<int>(in);
+  // Counting sort of rows by head.
+  n.index2.assign(static_cast<std::size_t>(heads) + 1, 0);
+  for (int h : head) ++n.index2[static_cast<std::size_t>(h) + 1];
+  for (std::size_t h = 1; h < n.index2.size(); ++h) n.index2[h] += n.index2[h - 1];
+  n.index.resize(head.size());
+  {
+    // index2 doubles as the fill cursor, then is restored to the group starts.
+    for (std::size_t r = 0; r < head.size(); ++r)
+      n.index[static_cast<std::size_t>(n.index2[static_cast<std::size_t>(head[r])]++)] = static_cast<int>(r);
+    for (std::size_t h = n.index2.size() - 1; h > 0; --h) n.index2[h] = n.index2[h - 1];
+    n.index2[0] = 0;
+  }
+  n.aux.resize(rows, in);
+  for (Index k = 0; k < rows; ++k) n.aux.row(k) = xv.row(n.index[static_cast<std::size_t>(k)]);
+  n.aux3.resize(rows, out);
+  for (Index h = 0; h < heads; ++h) {
+    const Index begin = n.index2[static_cast<std::size_t>(h)];
+    const Index count = n.index2[static_cast<std::size_t>(h) + 1] - begin;
+    if (count == 0) continue;
+    n.aux3.middleRows(begin, count).noalias() = n.aux.middleRows(begin, count) * wv.middleRows(h * in, in);
+    n.aux3.middleRows(begin, count).rowwise() += bv.row(h);
+  }
+  n.value.resize(rows, out);
+  for (Index k = 0; k < rows; ++k) n.value.row(n.index[static_cast<std::size_t>(k)]) = n.aux3.row(k);
+  return tape.last();
+}
+
+template BasicVar<float> multi_head_linear(BasicVar<float>, BasicVar<float>, BasicVar<float>, std::span<const int>);
+template BasicVar<double> multi_head_linear(BasicVar<double>, BasicVar<double>, BasicVar<double>, std::span<const int>);
+
+}  // namespace ho2

@@ -1,0 +1,286 @@
+// Finite-difference checks of every tape op, plus forward-value and edge-case checks.
+#include "gradcheck.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace ho2 {
+namespace {
+
+using Inputs = std::span<const VarD>;
+
+// Checks a unary op on every test shape with inputs drawn from [lo, hi).
+void check_unary(const char* name, VarD (*op)(VarD), double lo, double hi) {
+  Rng rng(7);
+  for (auto [r, c] : test_shapes())
+    check_gradients(name, {random_matrix(rng, r, c, lo, hi)}, [op](TapeD&, Inputs in) { return op(in[0]); });
+}
+
+TEST_CASE("unary ops: gradients") {
+  check_unary("exp", &exp<double>, -2, 2);
+  check_unary("log", &log<double>, 0.2, 3);
+  check_unary("tanh", &tanh<double>, -2, 2);
+  check_unary("elu", &elu<double>, -2, 2);
+  check_unary("relu", &relu<double>, -2, 2);
+  check_unary("softplus", &softplus<double>, -4, 4);
+  check_unary("sigmoid", &sigmoid<double>, -4, 4);
+  check_unary("log_sigmoid", &log_sigmoid<double>, -4, 4);
+  check_unary("square", &square<double>, -2, 2);
+  check_unary("sqrt", &sqrt<double>, 0.2, 3);
+}
+
+TEST_CASE("unary ops: values and stability") {
+  TapeD tape;
+  MatrixD x(1, 4);
+  x << -800.0, -1.0, 1.0, 800.0;
+  const VarD v = tape.constant(x);
+  const MatrixD sp = tape.value(softplus(v));
+  CHECK(sp(0, 0) == doctest::Approx(0.0));
+  CHECK(sp(0, 1) == doctest::Approx(std::log1p(std::exp(-1.0))));
+  CHECK(sp(0, 3) == doctest::Approx(800.0));
+  const MatrixD ls = tape.value(log_sigmoid(v));
+  CHECK(ls(0, 0) == doctest::Approx(-800.0));
+  CHECK(std::isfinite(ls(0, 3)));
+  const MatrixD e = tape.value(elu(v));
+  CHECK(e(0, 1) == doctest::Approx(std::exp(-1.0) - 1.0));
+  CHECK(e(0, 2) == doctest::Approx(1.0));
+}
+
+TEST_CASE("scalar ops and operators: gradients") {
+  Rng rng(8);
+  for (auto [r, c] : test_shapes()) {
+    check_gradients("affine", {random_matrix(rng, r, c)}, [](TapeD&, Inputs in) { return affine(in[0], 2.5, -1.0); });
+    check_gradients("scalar operators", {random_matrix(rng, r, c, 0.5, 2.0)}, [](TapeD&, Inputs in) {
+      return (2.0 - in[0]) * 3.0 + in[0] / 4.0 - (-in[0]) + 1.0;
+    });
+  }
+}
+
+TEST_CASE("broadcasting binary ops: gradients on every broadcast pattern") {
+  Rng rng(9);
+  const int R = 4, C = 3;
+  const std::vector<std::pair<int, int>> partner = {{R, C}, {1, C}, {R, 1}, {1, 1}};
+  for (auto [ar, ac] : partner) {
+    for (auto [br, bc] : partner) {
+      std::vector<MatrixD> in{random_matrix(rng, ar, ac, 0.5, 2.0), random_matrix(rng, br, bc, 0.5, 2.0)};
+      check_gradients("add", in, [](TapeD&, Inputs v) { return v[0] + v[1]; });
+      check_gradients("sub", in, [](TapeD&, Inputs v) { return v[0] - v[1]; });
+      check_gradients("mul", in, [](TapeD&, Inputs v) { return v[0] * v[1]; });
+      check_gradients("div", in, [](TapeD&, Inputs v) { return v[0] / v[1]; });
+    }
+  }
+  // Outer broadcast: column vector against row vector.
+  check_gradients("outer mul", {random_matrix(rng, R, 1), random_matrix(rng, 1, C)},
+                  [](TapeD&, Inputs v) { return v[0] * v[1]; });
+}
+
+TEST_CASE("broadcasting binary ops: values and shape errors") {
+  TapeD tape;
+  MatrixD a(2, 3), row(1, 3), col(2, 1);
+  a << 1, 2, 3, 4, 5, 6;
+  row << 10, 20, 30;
+  col << 100, 200;
+  const MatrixD s = tape.value(tape.constant(a) + tape.constant(row));
+  CHECK(s(1, 2) == 36);
+  const MatrixD m = tape.value(tape.constant(a) * tape.constant(col));
+  CHECK(m(1, 0) == 800);
+  CHECK_THROWS_AS(tape.constant(a) + tape.constant(MatrixD::Ones(3, 3)), std::invalid_argument);
+}
+
+TEST_CASE("matmul, add_bias, transpose: gradients") {
+  Rng rng(10);
+  for (auto [m, k, n] : std::vector<std::tuple<int, int, int>>{{1, 1, 1}, {1, 4, 3}, {5, 1, 2}, {4, 3, 1}, {3, 5, 4}}) {
+    check_gradients("matmul", {random_matrix(rng, m, k), random_matrix(rng, k, n)},
+                    [](TapeD&, Inputs v) { return matmul(v[0], v[1]); });
+    check_gradients("add_bias", {random_matrix(rng, m, n), random_matrix(rng, 1, n)},
+                    [](TapeD&, Inputs v) { return add_bias(v[0], v[1]); });
+    check_gradients("transpose", {random_matrix(rng, m, n)}, [](TapeD&, Inputs v) { return transpose(v[0]); });
+  }
+  TapeD tape;
+  CHECK_THROWS_AS(matmul(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
+  CHECK_THROWS_AS(add_bias(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
+}
+
+TEST_CASE("reductions: gradients and values") {
+  Rng rng(11);
+  for (auto [r, c] : test_shapes()) {
+    const MatrixD x = random_matrix(rng, r, c);
+    check_gradients("sum", {x}, [](TapeD&, Inputs v) { return sum(v[0]); });
+    check_gradients("mean", {x}, [](TapeD&, Inputs v) { return mean(v[0]); });
+    for (Axis axis : {Axis::Rows, Axis::Cols}) {
+      check_gradients("sum axis", {x}, [axis](TapeD&, Inputs v) { return sum(v[0], axis); });
+      check_gradients("mean axis", {x}, [axis](TapeD&, Inputs v) { return mean(v[0], axis); });
+    }
+  }
+  TapeD tape;
+  MatrixD a(2, 3);
+  a << 1, 2, 3, 4, 5, 6;
+  const VarD v = tape.constant(a);
+  CHECK(tape.value(sum(v, Axis::Rows)) == (MatrixD(1, 3) << 5, 7, 9).finished());
+  CHECK(tape.value(mean(v, Axis::Cols)) == (MatrixD(2, 1) << 2, 5).finished());
+  CHECK(tape.value(mean(v))(0, 0) == doctest::Approx(3.5));
+}
+
+TEST_CASE("softmax family: gradients along both axes") {
+  Rng rng(12);
+  for (auto [r, c] : test_shapes()) {
+    const MatrixD x = random_matrix(rng, r, c, -3, 3);
+    for (Axis axis : {Axis::Rows, Axis::Cols}) {
+      check_gradients("logsumexp", {x}, [axis](TapeD&, Inputs v) { return logsumexp(v[0], axis); });
+      check_gradients("log_softmax", {x}, [axis](TapeD&, Inputs v) { return log_softmax(v[0], axis); });
+      check_gradients("softmax", {x}, [axis](TapeD&, Inputs v) { return softmax(v[0], axis); });
+    }
+  }
+}
+
+TEST_CASE("softmax family: values, large logits and -inf lines") {
+  const double inf = std::numeric_limits<double>::infinity();
+  TapeD tape;
+  MatrixD x(3, 3);
+  x << 1000, 1001, 1002, -inf, 0, 0, -inf, -inf, -inf;
+  const VarD v = tape.constant(x);
+  const MatrixD lse = tape.value(logsumexp(v, Axis::Cols));
+  CHECK(lse(0, 0) == doctest::Approx(1002 + std::log(1 + std::exp(-1.0) + std::exp(-2.0))));
+  CHECK(lse(1, 0) == doctest::Approx(std::log(2.0)));
+  CHECK(lse(2, 0) == -inf);
+  const MatrixD sm = tape.value(softmax(v, Axis::Cols));
+  CHECK(sm.row(0).sum() == doctest::Approx(1.0));
+  CHECK(sm(1, 0) == 0.0);
+  CHECK(sm.row(2).isZero());
+  const MatrixD ls = tape.value(log_softmax(v, Axis::Cols));
+  CHECK(ls(1, 1) == doctest::Approx(-std::log(2.0)));
+  CHECK(ls(2, 1) == -inf);
+  // Along rows: each column normalised.
+  const MatrixD smr = tape.value(softmax(tape.constant(MatrixD::Zero(4, 2)), Axis::Rows));
+  CHECK(smr(3, 1) == doctest::Approx(0.25));
+}
+
+TEST_CASE("layer_norm: gradients and normalisation") {
+  Rng rng(13);
+  for (auto [r, c] : std::vector<std::pair<int, int>>{{1, 2}, {1, 5}, {4, 2}, {3, 6}}) {
+    check_gradients("layer_norm", {random_matrix(rng, r, c, -2, 2), random_matrix(rng, 1, c), random_matrix(rng, 1, c)},
+                    [](TapeD&, Inputs v) { return layer_norm(v[0], v[1], v[2]); }, {.rtol = 1e-4, .atol = 1e-6});
+  }
+  TapeD tape;
+  const MatrixD x = random_matrix(rng, 5, 8, -3, 3);
+  const MatrixD y = tape.value(layer_norm(tape.constant(x), tape.constant(MatrixD::Ones(1, 8)),
+                                          tape.constant(MatrixD::Zero(1, 8)), 0.0));
+  for (int i = 0; i < 5; ++i) {
+    CHECK(y.row(i).mean() == doctest::Approx(0.0).epsilon(1e-9));
+    CHECK(y.row(i).squaredNorm() / 8 == doctest::Approx(1.0));
+  }
+}
+
+TEST_CASE("layout ops: gradients") {
+  Rng rng(14);
+  const MatrixD a = random_matrix(rng, 3, 2), b = random_matrix(rng, 3, 1), c = random_matrix(rng, 1, 2);
+  check_gradients("concat_cols", {a, b, a}, [](TapeD&, Inputs v) { return concat_cols({v[0], v[1], v[2]}); });
+  check_gradients("concat_rows", {a, c}, [](TapeD&, Inputs v) { return concat_rows({v[0], v[1]}); });
+  const MatrixD x = random_matrix(rng, 6, 4);
+  check_gradients("slice_cols", {x}, [](TapeD&, Inputs v) { return slice_cols(v[0], 1, 2); });
+  check_gradients("slice_cols 1", {x}, [](TapeD&, Inputs v) { return slice_cols(v[0], 3, 1); });
+  check_gradients("slice_rows", {x}, [](TapeD&, Inputs v) { return slice_rows(v[0], 2, 3); });
+  check_gradients("reshape", {x}, [](TapeD&, Inputs v) { return reshape(v[0], 3, 8); });
+  const std::vector<int> rows{2, 0, 2, 5};
+  check_gradients("gather_rows", {x}, [&](TapeD&, Inputs v) { return gather_rows(v[0], rows); });
+  const std::vector<int> entries{3, 0, 1, 1, 2, 3};
+  check_gradients("gather_entries", {x}, [&](TapeD&, Inputs v) { return gather_entries(v[0], entries); });
+  check_gradients("time_step + stack_time", {x}, [](TapeD&, Inputs v) {
+    // Reverse the 3 time steps of batch 2 and square one of them.
+    return stack_time<double>({time_step(v[0], 2, 2), square(time_step(v[0], 1, 2)), time_step(v[0], 0, 2)});
+  });
+}
+
+TEST_CASE("layout ops: values") {
+  TapeD tape;
+  MatrixD x(6, 2);  // T = 3, B = 2, K = 2: row = t * B + b
+  x << 0, 1, 10, 11, 100, 101, 110, 111, 200, 201, 210, 211;
+  const VarD v = tape.constant(x);
+  const MatrixD step1 = tape.value(time_step(v, 1, 2));
+  CHECK(step1 == (MatrixD(2, 2) << 100, 101, 110, 111).finished());
+  const MatrixD back = tape.value(stack_time<double>({time_step(v, 0, 2), time_step(v, 1, 2), time_step(v, 2, 2)}));
+  CHECK(back == x);
+  const MatrixD r = tape.value(reshape(v, 3, 4));  // T x (B*K)
+  CHECK(r.row(1) == (MatrixD(1, 4) << 100, 101, 110, 111).finished());
+  const std::vector<int> pick{1, 0, 0, 1, 1, 0};
+  CHECK(tape.value(gather_entries(v, pick))(3, 0) == 111);
+  CHECK_THROWS_AS(time_step(v, 0, 4), std::invalid_argument);
+  CHECK_THROWS_AS(slice_cols(v, 1, 2), std::invalid_argument);
+  const std::vector<int> bad{7};
+  CHECK_THROWS_AS(gather_rows(v, bad), std::invalid_argument);
+  CHECK(!tape.requires_grad(stop_gradient(v)));
+}
+
+TEST_CASE("stop_gradient: d/dx sum(x * sg(x)) = x") {
+  Rng rng(18);
+  ParameterD p{"x", random_matrix(rng, 3, 2), {}};
+  TapeD tape;
+  const VarD x = tape.param(p);
+  tape.backward(sum(x * stop_gradient(x)));
+  CHECK((p.grad - p.value).norm() < 1e-12);
+}
+
+TEST_CASE("multi_head_linear: gradients and per-row head selection") {
+  Rng rng(15);
+  const int heads = 3, in = 4, out = 2;
+  const std::vector<int> head{2, 0, 2, 2, 1};  // head 1 once, head 0 once, head 2 thrice
+  check_gradients("multi_head_linear",
+                  {random_matrix(rng, 5, in), random_matrix(rng, heads * in, out), random_matrix(rng, heads, out)},
+                  [&](TapeD&, Inputs v) { return multi_head_linear(v[0], v[1], v[2], head); });
+  const std::vector<int> one_head{1, 1};  // unused heads get no gradient and must not break
+  check_gradients("multi_head_linear one head",
+                  {random_matrix(rng, 2, in), random_matrix(rng, heads * in, out), random_matrix(rng, heads, out)},
+                  [&](TapeD&, Inputs v) { return multi_head_linear(v[0], v[1], v[2], one_head); });
+  TapeD tape;
+  const MatrixD x = random_matrix(rng, 5, in), w = random_matrix(rng, heads * in, out), b = random_matrix(rng, heads, out);
+  const MatrixD y = tape.value(multi_head_linear(tape.constant(x), tape.constant(w), tape.constant(b), head));
+  for (int r = 0; r < 5; ++r) {
+    const int h = head[static_cast<std::size_t>(r)];
+    const MatrixD expect = x.row(r) * w.middleRows(h * in, in) + b.row(h);
+    CHECK((y.row(r) - expect).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("tape: reuse without reallocation, no-grad mode, accumulation") {
+  Rng rng(16);
+  ParameterD w{"w", random_matrix(rng, 3, 2), {}};
+  TapeD tape;
+  const MatrixD x = random_matrix(rng, 4, 3);
+  const double* buffer = nullptr;
+  for (int step = 0; step < 3; ++step) {
+    tape.clear();
+    const VarD h = tanh(matmul(tape.constant(x), tape.param(w)));
+    if (step == 0) buffer = tape.value(h).data();
+    CHECK(tape.value(h).data() == buffer);  // same node buffer reused
+    tape.backward(sum(h));
+  }
+  // Three backward passes accumulate three identical gradients.
+  TapeD fresh;
+  ParameterD w1{"w", w.value, {}};
+  fresh.backward(sum(tanh(matmul(fresh.constant(x), fresh.param(w1)))));
+  CHECK((w.grad - 3.0 * w1.grad).norm() < 1e-12);
+
+  tape.clear();
+  tape.set_requires_grad(false);
+  const VarD y = tanh(matmul(tape.constant(x), tape.param(w)));
+  CHECK(!tape.requires_grad(y));
+  CHECK_THROWS_AS(tape.backward(sum(y)), std::logic_error);
+  tape.set_requires_grad(true);
+  tape.clear();
+  CHECK_THROWS_AS(tape.backward(tape.constant(x)), std::invalid_argument);  // not 1 x 1
+}
+
+TEST_CASE("float instantiation matches double") {
+  Rng rng(17);
+  const MatrixD xd = random_matrix(rng, 5, 4), wd = random_matrix(rng, 4, 3);
+  Tape tf;
+  TapeD td;
+  Parameter wf{"w", wd.cast<float>(), {}};
+  ParameterD wdd{"w", wd, {}};
+  tf.backward(sum(log_softmax(elu(matmul(tf.constant(xd.cast<float>()), tf.param(wf))), Axis::Cols) * 2.0f));
+  td.backward(sum(log_softmax(elu(matmul(td.constant(xd), td.param(wdd))), Axis::Cols) * 2.0));
+  CHECK((wf.grad.cast<double>() - wdd.grad).norm() < 1e-4);
+}
+
+}  // namespace
+}  // namespace ho2
