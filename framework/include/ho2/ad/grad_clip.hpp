@@ -1,0 +1,13 @@
+#pragma once
+// Global gradient-norm clipping over a parameter set.
+#include "ho2/ad/parameter_set.hpp"
+
+namespace ho2 {
+
+// L2 norm of all gradients of params taken together.
+template <class T> double grad_norm(const BasicParameterSet<T>& params);
+// Scales all gradients by max_norm / norm when norm > max_norm; returns the norm
+// before clipping.
+template <class T> double clip_grad_norm(BasicParameterSet<T>& params, double max_norm);
+
+}  // namespace ho2

@@ -1,0 +1,101 @@
+#include "ho2/ad/modules.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ho2 {
+namespace {
+
+// Uniform +-1/sqrt(fan_in): keeps pre-activations O(1) for any width.
+template <class T>
+void init_uniform(MatrixT<T>& m, int fan_in, Rng& rng) {
+  const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<T>((2.0 * rng.uniform() - 1.0) * bound);
+}
+
+}  // namespace
+
+template <class T>
+BasicVar<T> activate(BasicVar<T> x, Activation a) {
+  switch (a) {
+    case Activation::Elu: return elu(x);
+    case Activation::Relu: return relu(x);
+    case Activation::Tanh: return tanh(x);
+    case Activation::Identity: break;
+  }
+  return x;
+}
+
+template <class T>
+BasicLinear<T>::BasicLinear(BasicParameterSet<T>& params, const std::string& name, int in, int out, Rng& rng)
+    : weight_(&params.add(name + ".weight", in, out)), bias_(&params.add(name + ".bias", 1, out)) {
+  init_uniform(weight_->value, in, rng);
+}
+
+template <class T>
+BasicVar<T> BasicLinear<T>::operator()(BasicVar<T> x) const {
+  BasicTape<T>& tape = *x.tape;
+  return add_bias(matmul(x, tape.param(*weight_)), tape.param(*bias_));
+}
+
+template <class T>
+BasicLayerNorm<T>::BasicLayerNorm(BasicParameterSet<T>& params, const std::string& name, int dim, T eps)
+    : gain_(&params.add(name + ".gain", 1, dim)), bias_(&params.add(name + ".bias", 1, dim)), eps_(eps) {
+  gain_->value.setOnes();
+}
+
+template <class T>
+BasicVar<T> BasicLayerNorm<T>::operator()(BasicVar<T> x) const {
+  BasicTape<T>& tape = *x.tape;
+  return layer_norm(x, tape.param(*gain_), tape.param(*bias_), eps_);
+}
+
+template <class T>
+BasicMlp<T>::BasicMlp(BasicParameterSet<T>& params, const std::string& name, int in, const std::vector<int>& sizes,
+                      Rng& rng, MlpOptions options)
+    : options_(options), out_(sizes.empty() ? in : sizes.back()) {
+  if (sizes.empty()) throw std::invalid_argument("Mlp: at least one layer size needed");
+  layers_.reserve(sizes.size());
+  int width = in;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    layers_.emplace_back(params, name + "." + std::to_string(i), width, sizes[i], rng);
+    width = sizes[i];
+  }
+  if (options.layer_norm_tanh_first) norm_.emplace(params, name + ".norm", sizes[0]);
+}
+
+template <class T>
+BasicVar<T> BasicMlp<T>::operator()(BasicVar<T> x) const {
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    x = layers_[i](x);
+    if (i + 1 == layers_.size() && !options_.activate_final) break;
+    x = (i == 0 && norm_) ? tanh((*norm_)(x)) : activate(x, options_.activation);
+  }
+  return x;
+}
+
+template <class T>
+BasicMultiHeadLinear<T>::BasicMultiHeadLinear(BasicParameterSet<T>& params, const std::string& name, int in, int out,
+                                              int heads, Rng& rng)
+    : weight_(&params.add(name + ".weight", heads * in, out)), bias_(&params.add(name + ".bias", heads, out)) {
+  init_uniform(weight_->value, in, rng);
+}
+
+template <class T>
+BasicVar<T> BasicMultiHeadLinear<T>::operator()(BasicVar<T> x, std::span<const int> task) const {
+  BasicTape<T>& tape = *x.tape;
+  return multi_head_linear(x, tape.param(*weight_), tape.param(*bias_), task);
+}
+
+template BasicVar<float> activate(BasicVar<float>, Activation);
+template BasicVar<double> activate(BasicVar<double>, Activation);
+template class BasicLinear<float>;
+template class BasicLinear<double>;
+template class BasicLayerNorm<float>;
+template class BasicLayerNorm<double>;
+template class BasicMlp<float>;
+template class BasicMlp<double>;
+template class BasicMultiHeadLinear<float>;
+template class BasicMultiHeadLinear<double>;
+
+}  // namespace ho2
