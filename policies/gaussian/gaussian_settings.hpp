@@ -1,0 +1,18 @@
+#pragma once
+// The settings table of the gaussian policy head (shared entries: ho2/policy/network_settings.hpp).
+#include "ho2/policy/network_settings.hpp"
+
+namespace ho2 {
+
+inline constexpr SettingSpec kGaussianPolicySettings[] = {
+    policy_settings::kTorso,
+    policy_settings::kHead,
+    policy_settings::kActivation,
+    policy_settings::kLayerNormFirst,
+    policy_settings::kInitScale,
+    policy_settings::kMinScale,
+    policy_settings::kSpreadOptionMeans,
+    policy_settings::kOptionGroups,
+};
+
+}  // namespace ho2

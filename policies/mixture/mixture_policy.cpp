@@ -1,0 +1,10 @@
+#include "mixture_policy.hpp"
+
+#include "ho2/policy/network_settings.hpp"
+
+namespace ho2 {
+
+MixturePolicy::MixturePolicy(const Settings& settings, const EnvSpec& env, std::uint64_t seed)
+    : NetworkPolicyHead(policy_settings::network_config(settings, true, false), env, seed) {}
+
+}  // namespace ho2
