@@ -1,0 +1,29 @@
+#pragma once
+// goto_targets on MuJoCo: Ball, Ant or Quad in a walled room with three targets
+// (seed A.1, B.4, Table 9). The task logic (layout sampling, ego-centric targets,
+// +60 rewards, success) is ho2/sim/goto_targets.hpp, shared with the other
+// backends; this file adds the bodies. Proprio layouts: goto_targets_bodies.hpp
+// and README "goto_targets observation layout".
+#include <array>
+#include <memory>
+
+#include "ho2/abi.hpp"
+#include "ho2/settings.hpp"
+#include "ho2/sim/goto_targets.hpp"
+#include "ho2/simulator.hpp"
+
+namespace ho2::mujoco {
+
+// The room suits the ant's and quad's size (their legs span about 1.6 m).
+inline constexpr GotoTargetsDefaults kMujocoGotoDefaults{"4.0", "0.5", "1.5", "0.5"};
+
+inline constexpr std::array<SettingSpec, 1> kGotoBodySetting = {{
+    {"body", SettingType::String, "\"ball\"", 0, 0, "goto_targets: the body that moves", "ball|ant|quad"},
+}};
+
+inline constexpr auto kGotoTargetsSettings =
+    concat_setting_specs(kGotoBodySetting, goto_targets_setting_specs(kMujocoGotoDefaults));
+
+std::unique_ptr<Simulator> make_goto_targets(const Settings& settings);
+
+}  // namespace ho2::mujoco
