@@ -44,4 +44,67 @@ struct SimulatorConformanceOptions {
 ConformanceReport check_simulator(const std::function<PluginPtr<Simulator>()>& make,
                                   const SimulatorConformanceOptions& options = {});
 
+// Optimizer suite: one learner step returns finite metrics with the fixed names
+// (kOptimizerMetricNames, in that order); the step changes the online policy;
+// save -> load into a fresh instance then the next step is identical; two
+// instances with one seed step identically; a truncated state is rejected with
+// SerializationError. The suite trains a small built-in option policy (linear
+// heads; controller and terminations as configured) with exact forward inference
+// on random segments that contain a termination and padding.
+struct OptimizerContext;
+inline constexpr const char* kOptimizerMetricNames[] = {
+    "critic_loss", "policy_loss",   "temperature",     "temperature_loss", "kl_mean",          "kl_cov",
+    "kl_controller", "kl_termination", "dual_mean",     "dual_cov",         "dual_controller",  "dual_termination",
+    "q_mean",      "option_entropy", "termination_rate", "grad_norm_policy", "grad_norm_critic"};
+struct OptimizerConformanceOptions {
+  int num_options = 3;        // K of the built-in policy (1: flat)
+  bool controller = true;     // pi_C logits (needed when num_options > 1)
+  bool terminations = true;   // beta logits (false: a mixture)
+  int steps = 3;              // T of each segment
+  int batch = 4;              // B segments
+  std::uint64_t seed = 1;
+  std::string subject = "optimizer";  // copied into ConformanceReport::subject
+};
+ConformanceReport check_optimizer(const std::function<PluginPtr<Optimizer>(const OptimizerContext&)>& make,
+                                  const OptimizerConformanceOptions& options = {});
+
+// Policy head suite, on `env` with `rows` random observation rows (tasks r % tasks):
+// output shapes, finite means, stddev > 0 and finite, controller/termination
+// logits present exactly as num_options allows, determinism for a seed (and a
+// different seed gives another network), a parameter copy making two instances
+// compute identical outputs, a gradient reaching every parameter from a random
+// linear loss, per-row task heads (each row of a batch equals that row alone with
+// its task), and rejection of observations of the wrong width.
+struct PolicyConformanceOptions {
+  int rows = 6;
+  std::uint64_t seed = 1;
+  std::string subject = "policy";  // copied into ConformanceReport::subject
+};
+ConformanceReport check_policy_head(const std::function<PluginPtr<PolicyHead>(std::uint64_t seed)>& make,
+                                    const EnvSpec& env, const PolicyConformanceOptions& options = {});
+// A small EnvSpec for the policy suite: groups "proprio" (4) and "task" (2), two
+// tasks, two actions in [-1, 1].
+EnvSpec policy_conformance_env();
+
+// Inference engine suite, on random policy outputs recorded on a tape for three
+// policy kinds (options: controller + terminations; mixture: controller only;
+// flat: K = 1): log_posterior is (T*B) x K, finite, every row normalised
+// (logsumexp == 0), with finite gradients into the logits, and deterministic for
+// a seed; act() returns options in range, follows a one-hot controller at the
+// episode start, keeps an option that never terminates, updates the state, and
+// is deterministic for a seed. An engine may reject the mixture or flat kind with
+// std::invalid_argument (e.g. a switch limit a mixture cannot meet); the options
+// kind must work.
+struct InferenceConformanceOptions {
+  int steps = 3;        // T
+  int batch = 4;        // B
+  int num_options = 3;  // K of the options and mixture kinds
+  int action_size = 2;
+  int act_steps = 200;
+  std::uint64_t seed = 1;
+  std::string subject = "inference";  // copied into ConformanceReport::subject
+};
+ConformanceReport check_inference_engine(const std::function<PluginPtr<InferenceEngine>()>& make,
+                                         const InferenceConformanceOptions& options = {});
+
 }  // namespace ho2

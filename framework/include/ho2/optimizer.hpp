@@ -31,6 +31,10 @@ struct SegmentBatch {
   std::vector<float> discounts;  // T*B: 0 where the episode terminated at this step, else 1
   std::vector<float> valid;      // T*B: 0 for padding past the end of an episode
   std::vector<int> tasks;        // B: the task that generated each segment
+  // T*B: log pi_L(a_t | s_t, o_t) of the acting policy for the executed option, or
+  // empty when the actors did not record it. Added for the off-policy correction of
+  // Retrace (mpo critic_target = "retrace"), which needs the behaviour density.
+  std::vector<float> behaviour_log_probs;
 };
 
 using Metrics = std::vector<std::pair<std::string, double>>;

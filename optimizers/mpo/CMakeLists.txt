@@ -1,0 +1,11 @@
+set(mpo_sources
+  mpo_optimizer.cpp
+  mpo_settings.cpp
+  option_critic.cpp
+  dual_variables.cpp
+  task_replication.cpp)
+list(TRANSFORM mpo_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+
+ho2_add_plugin(mpo SOURCES ${mpo_sources} register.cpp)
+
+ho2_add_test(NAME test_mpo_math SOURCES tests/test_mpo_math.cpp tests/test_critic_targets.cpp)

@@ -1,0 +1,39 @@
+#include "option_critic.hpp"
+
+#include <stdexcept>
+
+namespace ho2::mpo {
+
+template <class T>
+BasicOptionCritic<T>::BasicOptionCritic(BasicParameterSet<T>& params, const CriticShape& shape, Rng& rng)
+    : num_options_(shape.num_options),
+      torso_(params, "critic.torso", shape.observation_size + shape.action_size + shape.num_options, shape.torso,
+             rng, MlpOptions{Activation::Elu, true, true}) {
+  int width = torso_.out();
+  heads_.reserve(shape.head.size() + 1);
+  for (std::size_t i = 0; i < shape.head.size(); ++i) {
+    heads_.emplace_back(params, "critic.head." + std::to_string(i), width, shape.head[i], shape.num_tasks, rng);
+    width = shape.head[i];
+  }
+  heads_.emplace_back(params, "critic.head.out", width, 1, shape.num_tasks, rng);
+}
+
+template <class T>
+BasicVar<T> BasicOptionCritic<T>::operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
+                                             std::span<const int> task) {
+  BasicTape<T>& tape = *observation.tape;
+  const Eigen::Index rows = observation.rows();
+  if (static_cast<Eigen::Index>(option.size()) != rows || static_cast<Eigen::Index>(task.size()) != rows)
+    throw std::invalid_argument("mpo critic: one option and one task per row needed");
+  one_hot_.setZero(rows, num_options_);
+  for (Eigen::Index r = 0; r < rows; ++r) one_hot_(r, option[static_cast<std::size_t>(r)]) = T(1);
+  // tanh bounds the action input whatever the policy sampled (seed Table 3).
+  BasicVar<T> x = torso_(concat_cols({observation, tanh(action), tape.constant(one_hot_)}));
+  for (std::size_t i = 0; i + 1 < heads_.size(); ++i) x = elu(heads_[i](x, task));
+  return heads_.back()(x, task);
+}
+
+template class BasicOptionCritic<float>;
+template class BasicOptionCritic<double>;
+
+}  // namespace ho2::mpo

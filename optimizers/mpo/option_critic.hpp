@@ -1,0 +1,46 @@
+#pragma once
+// The critic Q(s, a, o) of HO2 / RHPO / MPO (notes: "Critic"; seed Table 3 and 4):
+// input [observation, tanh(action), one-hot(option)], a torso whose first layer is
+// layer-normalised and squashed by tanh, elu elsewhere, then per-task heads (hidden
+// layers `head` followed by a scalar output), one head per task.
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ho2/ad/modules.hpp"
+
+namespace ho2::mpo {
+
+struct CriticShape {
+  int observation_size = 0;
+  int action_size = 0;
+  int num_options = 1;
+  int num_tasks = 1;
+  std::vector<int> torso;  // hidden widths of the shared torso (at least one)
+  std::vector<int> head;   // hidden widths of every task head (may be empty)
+};
+
+template <class T>
+class BasicOptionCritic {
+ public:
+  // Registers every layer in `params` under "critic.*".
+  BasicOptionCritic(BasicParameterSet<T>& params, const CriticShape& shape, Rng& rng);
+
+  // Q of R rows: observation R x obs_size, action R x A, option[r] in [0, K),
+  // task[r] in [0, num_tasks). Returns R x 1.
+  BasicVar<T> operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
+                         std::span<const int> task);
+
+ private:
+  int num_options_;
+  BasicMlp<T> torso_;
+  std::vector<BasicMultiHeadLinear<T>> heads_;  // hidden head layers, then the output
+  MatrixT<T> one_hot_;                           // reused scratch for the option input
+};
+
+using OptionCritic = BasicOptionCritic<float>;
+
+extern template class BasicOptionCritic<float>;
+extern template class BasicOptionCritic<double>;
+
+}  // namespace ho2::mpo

@@ -1,0 +1,1 @@
+ho2_add_test(NAME test_optimizer_conformance SOURCES test_optimizer_conformance.cpp)
