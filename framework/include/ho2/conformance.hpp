@@ -40,6 +40,8 @@ struct ConformanceReport {
 struct SimulatorConformanceOptions {
   int random_steps = 10000;
   std::uint64_t seed = 1;
+  int determinism_steps = 300;       // steps compared bit-wise between two instances
+  std::string subject = "simulator";  // copied into ConformanceReport::subject
 };
 ConformanceReport check_simulator(const std::function<PluginPtr<Simulator>()>& make,
                                   const SimulatorConformanceOptions& options = {});

@@ -42,7 +42,7 @@ inline constexpr float kGotoArrivalReward = 60.0f;               // seed B.4: "+
 // Geometry of the room and the targets (metres).
 struct GotoTargetsSettings {
   double room_half_size = 1.0;    // the room is [-h, h]^2
-  double target_half_size = 0.15;  // half side of the square around each target
+  double target_half_size = 0.2;   // half side of the square around each target
   double min_spacing = 0.5;        // least distance between any two of the 3 targets and the spawn point
   double wall_margin = 0.1;        // targets and spawn keep this distance from the walls
 };
