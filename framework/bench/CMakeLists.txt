@@ -1,3 +1,26 @@
 # Benchmark programs (not tests): built into build/bin, run by hand.
 add_executable(bench_autodiff bench_autodiff.cpp)
 target_link_libraries(bench_autodiff PRIVATE ho2_framework)
+
+# Simulator throughput: each plugin module through the loader next to the raw
+# engine loop. Links the mujoco plugin's object library (defined later, in
+# simulators/mujoco) to reach the task's own mjModel for the raw loop.
+add_executable(bench_simulators bench_simulators.cpp $<TARGET_OBJECTS:mujoco_objects>)
+target_link_libraries(bench_simulators PRIVATE ho2_framework mujoco_objects)
+target_compile_definitions(bench_simulators PRIVATE HO2_BENCH_PLUGIN_DIR="${HO2_PLUGIN_OUTPUT_DIR}")
+add_dependencies(bench_simulators mujoco)
+
+# Learner steps/s of MPO, RHPO and HO2 at the seed's gym sizes; compiles the
+# policy, forward-inference and mpo sources in (no plugin loading in the loop).
+set(bench_learner_sources
+  ${PROJECT_SOURCE_DIR}/policies/gaussian/gaussian_policy.cpp
+  ${PROJECT_SOURCE_DIR}/policies/mixture/mixture_policy.cpp
+  ${PROJECT_SOURCE_DIR}/policies/options/options_policy.cpp
+  ${PROJECT_SOURCE_DIR}/plugins/forward/forward_inference.cpp
+  ${PROJECT_SOURCE_DIR}/optimizers/mpo/mpo_optimizer.cpp
+  ${PROJECT_SOURCE_DIR}/optimizers/mpo/mpo_settings.cpp
+  ${PROJECT_SOURCE_DIR}/optimizers/mpo/option_critic.cpp
+  ${PROJECT_SOURCE_DIR}/optimizers/mpo/dual_variables.cpp
+  ${PROJECT_SOURCE_DIR}/optimizers/mpo/task_replication.cpp)
+add_executable(bench_learner bench_learner.cpp ${bench_learner_sources})
+target_link_libraries(bench_learner PRIVATE ho2_framework)

@@ -31,8 +31,9 @@ enum class SettingType : std::uint32_t { Bool, Int, Float, String, IntList, Floa
 
 // One declared setting. `default_toml` is a TOML value literal ("256", "[256, 256]",
 // "\"elu\"", "true"); nullptr marks a required setting. `min`/`max` bound numbers
-// (and every element of numeric lists); `choices` is a '|'-separated list of the
-// allowed strings, or nullptr.
+// (and every element of numeric lists), inclusive; min >= max means unbounded.
+// `choices` is a '|'-separated list of the allowed strings (for string lists: of
+// each element), or nullptr.
 struct SettingSpec {
   const char* name;
   SettingType type;

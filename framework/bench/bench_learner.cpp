@@ -1,0 +1,147 @@
+// Learner throughput of MPO, RHPO and HO2: one MpoOptimizer step on replayed
+// segments at the seed's gym sizes (Table 3: batch 256, sequence length 8, 20
+// action samples, 256-256 policy and critic, 4 options; hopper: observation 11,
+// action 3), and on single transitions (T = 1, the flat MPO setting), at 1 and 2
+// kernel threads. Prints `key value` lines:
+//   <algo>_<shape>_steps_per_s_t<threads>, <algo>_<shape>_gflops_t<threads>
+// with algo in {mpo, rhpo, ho2} and shape in {seq8, flat}. GFLOP/s counts the dense
+// products of the step (2 flops per weight and row forward, twice that backward):
+// target policy over T+1 steps, online policy forward + backward, target critic on
+// the N samples of every state, critic forward + backward.
+//
+// The policy, inference and optimizer sources are compiled in (policies/gaussian,
+// mixture, options; plugins/forward; optimizers/mpo), so the numbers measure the
+// code without plugin-loading overhead.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ho2/experiment_config.hpp"
+#include "ho2/plugin_loader.hpp"
+#include "ho2/rng.hpp"
+#include "ho2/threads.hpp"
+#include "../../optimizers/mpo/mpo_optimizer.hpp"
+#include "../../optimizers/mpo/mpo_settings.hpp"
+#include "../../plugins/forward/forward_inference.hpp"
+#include "../../policies/gaussian/gaussian_policy.hpp"
+#include "../../policies/gaussian/gaussian_settings.hpp"
+#include "../../policies/mixture/mixture_policy.hpp"
+#include "../../policies/mixture/mixture_settings.hpp"
+#include "../../policies/options/options_policy.hpp"
+#include "../../policies/options/options_settings.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kBatch = 256;
+constexpr int kObservation = 11;
+constexpr int kAction = 3;
+constexpr int kSamples = 20;
+
+ho2::EnvSpec hopper_like() {
+  ho2::EnvSpec env;
+  env.groups = {{"proprio", 0, kObservation}};
+  env.observation_size = kObservation;
+  env.action_size = kAction;
+  env.action_low.assign(kAction, -1.0f);
+  env.action_high.assign(kAction, 1.0f);
+  env.task_names = {"run"};
+  env.max_episode_steps = 1000;
+  return env;
+}
+
+template <std::size_t N>
+ho2::Settings resolve(const ho2::SettingSpec (&table)[N], const char* section, const std::vector<std::string>& set) {
+  return ho2::resolve_settings(ho2::make_schema(table, N), section, set);
+}
+
+std::unique_ptr<ho2::PolicyHead> make_policy(const std::string& algo, const ho2::EnvSpec& env, std::uint64_t seed) {
+  if (algo == "mpo")
+    return std::make_unique<ho2::GaussianPolicy>(resolve(ho2::kGaussianPolicySettings, "policy", {}), env, seed);
+  if (algo == "rhpo")
+    return std::make_unique<ho2::MixturePolicy>(resolve(ho2::kMixturePolicySettings, "policy", {"num_options=4"}), env,
+                                                seed);
+  return std::make_unique<ho2::OptionPolicy>(resolve(ho2::kOptionPolicySettings, "policy", {"num_options=4"}), env,
+                                             seed);
+}
+
+ho2::SegmentBatch random_batch(const ho2::EnvSpec& env, int T, int K, std::uint64_t seed) {
+  ho2::Rng rng(seed);
+  ho2::SegmentBatch b;
+  b.steps = T;
+  b.batch = kBatch;
+  b.observations.resize((T + 1) * kBatch, env.observation_size);
+  for (Eigen::Index i = 0; i < b.observations.size(); ++i) b.observations.data()[i] = static_cast<float>(rng.normal());
+  b.actions.resize(T * kBatch, env.action_size);
+  for (Eigen::Index i = 0; i < b.actions.size(); ++i) b.actions.data()[i] = static_cast<float>(2 * rng.uniform() - 1);
+  b.rewards.resize(T * kBatch, 1);
+  for (Eigen::Index i = 0; i < b.rewards.size(); ++i) b.rewards.data()[i] = static_cast<float>(rng.uniform());
+  b.options.resize(static_cast<std::size_t>(T * kBatch));
+  for (int& o : b.options) o = static_cast<int>(rng.next() % static_cast<std::uint64_t>(K));
+  b.discounts.assign(static_cast<std::size_t>(T * kBatch), 1.0f);
+  b.valid.assign(static_cast<std::size_t>(T * kBatch), 1.0f);
+  b.tasks.assign(kBatch, 0);
+  return b;
+}
+
+double weight_count(ho2::ParameterSet& params) {
+  double n = 0;
+  for (const ho2::Parameter& p : params) n += static_cast<double>(p.value.size());
+  return n;
+}
+
+// Critic weights at the default sizes: [obs + A + K] -> 256 -> 256 -> 1.
+double critic_weights(int K) { return (kObservation + kAction + K) * 256.0 + 256.0 * 256.0 + 256.0; }
+
+struct Result {
+  double steps_per_s = 0;
+  double gflops = 0;
+};
+
+Result measure(const std::string& algo, int T, int threads) {
+  ho2::set_num_threads(threads);
+  const ho2::EnvSpec env = hopper_like();
+  auto policy = make_policy(algo, env, 1);
+  auto target = make_policy(algo, env, 2);
+  ho2::Settings inference_settings("inference");
+  inference_settings.set("action_conditioning", true);
+  ho2::ForwardInference inference(inference_settings);
+  const ho2::OptimizerContext context{&env, policy.get(), target.get(), &inference, 7};
+  ho2::MpoOptimizer optimizer(resolve(ho2::mpo::kMpoSettings, "optimizer", {}), context);
+  const int K = policy->num_options();
+  const ho2::SegmentBatch batch = random_batch(env, T, K, 3);
+
+  for (int i = 0; i < 2; ++i) optimizer.step(batch);  // warm-up: tapes and buffers reach their size
+  const int steps = T == 1 ? 20 : 5;
+  const auto start = Clock::now();
+  for (int i = 0; i < steps; ++i) optimizer.step(batch);
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+
+  const double R = static_cast<double>(T) * kBatch, R1 = R + kBatch;
+  const double pw = weight_count(policy->parameters()), qw = critic_weights(K);
+  const double flops = 2 * R1 * pw + 6 * R * pw + 2 * kSamples * R1 * qw + 6 * R * qw;
+  Result r;
+  r.steps_per_s = steps / seconds;
+  r.gflops = flops * r.steps_per_s * 1e-9;
+  return r;
+}
+
+}  // namespace
+
+int main() {
+  for (const char* algo : {"mpo", "rhpo", "ho2"}) {
+    for (int T : {8, 1}) {
+      const std::string shape = T == 8 ? "seq8" : "flat";
+      for (int threads : {1, 2}) {
+        const Result r = measure(algo, T, threads);
+        std::printf("%s_%s_steps_per_s_t%d %.3f\n", algo, shape.c_str(), threads, r.steps_per_s);
+        std::printf("%s_%s_gflops_t%d %.3f\n", algo, shape.c_str(), threads, r.gflops);
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,39 @@
+// `ho2`: the command-line front end of the framework.
+#include <iostream>
+
+#include "commands.hpp"
+#include "ho2/errors.hpp"
+#include "ho2/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ho2 " HO2_VERSION_STRING ": hierarchical off-policy option learning (HO2, RHPO, MPO)"};
+  app.set_version_flag("--version", HO2_VERSION_STRING);
+  app.require_subcommand(1);
+  ho2::Action action;
+  ho2::add_train_command(app, action);
+  ho2::add_eval_command(app, action);
+  ho2::add_check_command(app, action);
+  ho2::add_plugins_command(app, action);
+  ho2::add_describe_command(app, action);
+  ho2::add_analyze_command(app, action);
+  ho2::add_conformance_command(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? ho2::kOk : ho2::kUsageError;
+  }
+  try {
+    return action();
+  } catch (const ho2::ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    std::cerr << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " error" : " errors") << "\n";
+    return ho2::kUsageError;
+  } catch (const ho2::UnknownPlugin& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return ho2::kUsageError;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return ho2::kFailure;
+  }
+}

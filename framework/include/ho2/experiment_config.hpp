@@ -1,0 +1,63 @@
+#pragma once
+// Experiment files: one TOML file composes an experiment from plugins.
+//
+//   [experiment]  name, seed, output          (framework settings)
+//   [plugins]     paths = ["dir", "lib.so"]   (searched before HO2_PLUGIN_PATH)
+//   [simulator]   plugin = "mujoco", then that plugin's settings
+//   [policy]      plugin = "options", ...
+//   [inference]   plugin = "forward", ...
+//   [optimizer]   plugin = "mpo", ...
+//   [runner]      framework settings of the training runtime
+//
+// Every value is validated against the schema its plugin (or the framework)
+// declares: unknown keys, wrong types, out-of-range values, unknown choices,
+// missing required keys and unknown plugin names are all reported at once, each
+// with file, line, column and key path, with "did you mean" for misspellings.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ho2/errors.hpp"
+#include "ho2/plugin_loader.hpp"
+#include "ho2/settings.hpp"
+
+namespace ho2 {
+
+struct PluginSection {
+  std::string plugin;  // plugin name
+  Settings settings;   // validated, defaults filled in
+};
+
+// The framework's own sections.
+const SettingSchema& experiment_schema();
+const SettingSchema& runner_schema();
+
+struct ExperimentConfig {
+  std::filesystem::path file;
+  Settings experiment;  // name, seed, output
+  std::vector<std::filesystem::path> plugin_paths;
+  PluginSection simulator;
+  PluginSection policy;
+  PluginSection inference;
+  PluginSection optimizer;
+  Settings runner;
+  std::shared_ptr<PluginRegistry> registry;  // the plugins the sections were checked against
+
+  // The fully resolved experiment (every default filled in), as TOML.
+  std::string resolved_toml() const;
+};
+
+// Reads, overrides and validates an experiment file. `overrides` are
+// "section.key=value" strings (value as a TOML literal; a bare word is a string).
+// Throws ConfigError (all problems of the file) or a PluginError.
+ExperimentConfig load_experiment(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+
+// Validates "key=value" strings against one schema (for `ho2 conformance --set`);
+// throws ConfigError.
+Settings resolve_settings(const SettingSchema& schema, const std::string& section,
+                          const std::vector<std::string>& assignments);
+
+}  // namespace ho2

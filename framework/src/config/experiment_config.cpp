@@ -1,0 +1,384 @@
+// Reading and validating experiment files with toml++ (every node carries its
+// file, line and column, which every diagnostic reports).
+#include "ho2/experiment_config.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ho2/text.hpp"
+
+namespace ho2 {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kPluginSections[] = {"simulator", "policy", "inference", "optimizer"};
+constexpr PluginKind kPluginKinds[] = {PluginKind::Simulator, PluginKind::PolicyHead, PluginKind::InferenceEngine,
+                                       PluginKind::Optimizer};
+
+// Collects diagnostics; knows which keys came from --set so it can say so.
+class Diagnostics {
+ public:
+  explicit Diagnostics(std::string file) : file_(std::move(file)) {}
+
+  void add(const toml::node* node, const std::string& key, const std::string& message) {
+    add(node ? &node->source() : nullptr, key, message);
+  }
+  // At a source region (a key's, for unknown keys: that is where the typo is).
+  void add(const toml::source_region* where, const std::string& key, const std::string& message) {
+    ConfigDiagnostic d;
+    d.key = key;
+    d.message = message;
+    auto o = overrides_.find(key);
+    if (o != overrides_.end()) {
+      d.file = "--set " + o->second;
+    } else {
+      d.file = file_;
+      if (where != nullptr && where->begin) {
+        d.line = static_cast<int>(where->begin.line);
+        d.column = static_cast<int>(where->begin.column);
+      }
+    }
+    list_.push_back(std::move(d));
+  }
+  // A problem without a place in the file (a missing file, a plugin's own default).
+  void add_unplaced(const std::string& key, const std::string& message) {
+    add(static_cast<const toml::source_region*>(nullptr), key, message);
+  }
+  void mark_override(const std::string& key, const std::string& text) { overrides_[key] = text; }
+  bool empty() const { return list_.empty(); }
+  [[noreturn]] void raise() { throw ConfigError(std::move(list_)); }
+  void raise_if_any() {
+    if (!list_.empty()) raise();
+  }
+
+ private:
+  std::string file_;
+  std::map<std::string, std::string> overrides_;
+  std::vector<ConfigDiagnostic> list_;
+};
+
+std::string toml_type(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "table";
+    case toml::node_type::array: return "array";
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer: return "integer";
+    case toml::node_type::floating_point: return "float";
+    case toml::node_type::boolean: return "bool";
+    default: return "date/time";
+  }
+}
+
+bool bounded(const SettingInfo& s) { return s.min < s.max; }
+
+std::string range_text(const SettingInfo& s) {
+  std::ostringstream os;
+  os << "[" << s.min << ", " << s.max << "]";
+  return os.str();
+}
+
+std::string choices_text(const SettingInfo& s) {
+  std::string out;
+  for (const auto& c : s.choices) out += (out.empty() ? "" : ", ") + ("'" + c + "'");
+  return out;
+}
+
+// Converts one TOML node to the declared type, reporting every problem.
+bool convert(const toml::node& node, const SettingInfo& s, const std::string& key, Diagnostics& diag,
+             SettingValue& out) {
+  auto number_ok = [&](double v, const toml::node& at) {
+    if (!std::isfinite(v)) {
+      diag.add(&at, key, "value must be finite");
+      return false;
+    }
+    if (bounded(s) && (v < s.min || v > s.max)) {
+      std::ostringstream os;
+      os << "value " << v << " is out of range " << range_text(s);
+      diag.add(&at, key, os.str());
+      return false;
+    }
+    return true;
+  };
+  auto choice_ok = [&](const std::string& v, const toml::node& at) {
+    if (s.choices.empty() || std::find(s.choices.begin(), s.choices.end(), v) != s.choices.end()) return true;
+    diag.add(&at, key, "'" + v + "' is not one of " + choices_text(s) + did_you_mean(v, s.choices));
+    return false;
+  };
+  auto wrong_type = [&](const toml::node& at) {
+    diag.add(&at, key, std::string("expected ") + type_name(s.type) + ", got " + toml_type(at));
+    return false;
+  };
+  switch (s.type) {
+    case SettingType::Bool:
+      if (!node.is_boolean()) return wrong_type(node);
+      out = node.as_boolean()->get();
+      return true;
+    case SettingType::Int:
+      if (!node.is_integer()) return wrong_type(node);
+      out = node.as_integer()->get();
+      return number_ok(static_cast<double>(node.as_integer()->get()), node);
+    case SettingType::Float: {
+      if (!node.is_number()) return wrong_type(node);
+      const double v = node.is_integer() ? static_cast<double>(node.as_integer()->get()) : node.as_floating_point()->get();
+      out = v;
+      return number_ok(v, node);
+    }
+    case SettingType::String:
+      if (!node.is_string()) return wrong_type(node);
+      out = node.as_string()->get();
+      return choice_ok(node.as_string()->get(), node);
+    case SettingType::IntList:
+    case SettingType::FloatList:
+    case SettingType::StringList: {
+      if (!node.is_array()) return wrong_type(node);
+      bool ok = true;
+      std::vector<std::int64_t> ints;
+      std::vector<double> floats;
+      std::vector<std::string> strings;
+      for (const toml::node& e : *node.as_array()) {
+        if (s.type == SettingType::IntList) {
+          if (!e.is_integer()) {
+            ok = wrong_type(e);
+            continue;
+          }
+          ints.push_back(e.as_integer()->get());
+          ok = number_ok(static_cast<double>(ints.back()), e) && ok;
+        } else if (s.type == SettingType::FloatList) {
+          if (!e.is_number()) {
+            ok = wrong_type(e);
+            continue;
+          }
+          floats.push_back(e.is_integer() ? static_cast<double>(e.as_integer()->get()) : e.as_floating_point()->get());
+          ok = number_ok(floats.back(), e) && ok;
+        } else {
+          if (!e.is_string()) {
+            ok = wrong_type(e);
+            continue;
+          }
+          strings.push_back(e.as_string()->get());
+          ok = choice_ok(strings.back(), e) && ok;
+        }
+      }
+      if (s.type == SettingType::IntList) out = std::move(ints);
+      else if (s.type == SettingType::FloatList) out = std::move(floats);
+      else out = std::move(strings);
+      return ok;
+    }
+  }
+  return false;
+}
+
+// Parses a TOML value literal ("256", "[1, 2]", "\"x\""); a bare word that is not
+// TOML becomes a string, so `--set simulator.task=hopper` works unquoted.
+toml::table parse_literal(const std::string& text, bool bare_word_is_string) {
+  try {
+    return toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    if (!bare_word_is_string) throw;
+    toml::table t;
+    t.insert("v", text);
+    return t;
+  }
+}
+
+// Validates one section against its schema; unknown keys are errors.
+Settings resolve_table(const toml::table* table, const SettingSchema& schema, const std::string& section,
+                       const std::vector<std::string>& ignored_keys, Diagnostics& diag) {
+  Settings settings(section);
+  std::vector<std::string> names;
+  for (const auto& s : schema) names.push_back(s.name);
+  std::vector<std::string> suggestions = names;
+  suggestions.insert(suggestions.end(), ignored_keys.begin(), ignored_keys.end());
+  if (table != nullptr) {
+    for (const auto& [k, v] : *table) {
+      const std::string key(k.str());
+      if (std::find(ignored_keys.begin(), ignored_keys.end(), key) != ignored_keys.end()) continue;
+      if (std::find(names.begin(), names.end(), key) == names.end())
+        diag.add(&k.source(), section + "." + key, "unknown setting" + did_you_mean(key, suggestions));
+    }
+  }
+  for (const auto& s : schema) {
+    const std::string key = section + "." + s.name;
+    const toml::node* node = table ? table->get(s.name) : nullptr;
+    SettingValue value;
+    if (node != nullptr) {
+      if (convert(*node, s, key, diag, value)) settings.set(s.name, std::move(value));
+    } else if (s.required) {
+      diag.add(table, key, std::string("missing required setting (") + type_name(s.type) + ": " + s.meaning + ")");
+    } else {
+      // A default that does not satisfy its own schema is a bug of the plugin; say so.
+      try {
+        const toml::table t = parse_literal(s.default_toml, false);
+        Diagnostics local("default of " + key);
+        if (convert(*t.get("v"), s, key, local, value)) settings.set(s.name, std::move(value));
+        else diag.add_unplaced(key, "the plugin's default '" + s.default_toml + "' does not fit its own schema");
+      } catch (const toml::parse_error&) {
+        diag.add_unplaced(key, "the plugin's default '" + s.default_toml + "' is not a TOML value");
+      }
+    }
+  }
+  return settings;
+}
+
+// Applies "section.key=value" overrides onto the parsed file.
+void apply_overrides(toml::table& root, const std::vector<std::string>& overrides, Diagnostics& diag) {
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    const auto dot = o.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+      diag.add_unplaced("", "'--set " + o + "' must look like section.key=value");
+      continue;
+    }
+    const std::string section = o.substr(0, dot), key = o.substr(dot + 1, eq - dot - 1), text = o.substr(eq + 1);
+    diag.mark_override(section + "." + key, o);
+    toml::table value = parse_literal(text, true);
+    if (!root.contains(section)) root.insert(section, toml::table{});
+    toml::table* t = root.get(section)->as_table();
+    if (t == nullptr) {
+      diag.add(root.get(section), section, "is not a table");
+      continue;
+    }
+    t->insert_or_assign(key, std::move(*value.get("v")));
+  }
+}
+
+void write_section(std::ostringstream& out, const std::string& section, const std::string& plugin,
+                   const Settings& settings) {
+  out << "[" << section << "]\n";
+  if (!plugin.empty()) out << "plugin = \"" << plugin << "\"\n";
+  for (const auto& [k, v] : settings.values()) out << k << " = " << to_toml_literal(v) << "\n";
+  out << "\n";
+}
+
+}  // namespace
+
+ExperimentConfig load_experiment(const fs::path& file, const std::vector<std::string>& overrides) {
+  Diagnostics diag(file.string());
+  if (!fs::exists(file)) {
+    diag.add_unplaced("", "experiment file does not exist");
+    diag.raise();
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    ConfigDiagnostic d;
+    d.file = file.string();
+    d.line = static_cast<int>(e.source().begin.line);
+    d.column = static_cast<int>(e.source().begin.column);
+    d.message = "TOML syntax error: " + std::string(e.description());
+    throw ConfigError({d});
+  }
+  apply_overrides(root, overrides, diag);
+
+  ExperimentConfig config;
+  config.file = file;
+  std::vector<std::string> sections = {"experiment", "plugins", "runner"};
+  sections.insert(sections.end(), std::begin(kPluginSections), std::end(kPluginSections));
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (std::find(sections.begin(), sections.end(), key) == sections.end())
+      diag.add(&k.source(), key, "unknown section" + did_you_mean(key, sections));
+    else if (!v.is_table())
+      diag.add(&v, key, "must be a table ([" + key + "])");
+  }
+
+  config.experiment = resolve_table(root["experiment"].as_table(), experiment_schema(), "experiment", {}, diag);
+  config.runner = resolve_table(root["runner"].as_table(), runner_schema(), "runner", {}, diag);
+
+  // [plugins] paths are relative to the experiment file.
+  if (const toml::table* plugins = root["plugins"].as_table()) {
+    for (const auto& [k, v] : *plugins) {
+      const std::string key(k.str());
+      if (key != "paths") {
+        diag.add(&k.source(), "plugins." + key, "unknown setting" + did_you_mean(key, {"paths"}));
+        continue;
+      }
+      const toml::array* paths = v.as_array();
+      if (paths == nullptr) {
+        diag.add(&v, "plugins.paths", "expected a list of strings, got " + toml_type(v));
+        continue;
+      }
+      for (const toml::node& p : *paths) {
+        if (!p.is_string()) {
+          diag.add(&p, "plugins.paths", "expected a string, got " + toml_type(p));
+          continue;
+        }
+        fs::path path(p.as_string()->get());
+        config.plugin_paths.push_back(path.is_absolute() ? path : file.parent_path() / path);
+      }
+    }
+  }
+
+  config.registry = std::make_shared<PluginRegistry>(PluginRegistry::search_path(config.plugin_paths));
+
+  PluginSection* targets[] = {&config.simulator, &config.policy, &config.inference, &config.optimizer};
+  for (std::size_t i = 0; i < std::size(kPluginSections); ++i) {
+    const std::string section = kPluginSections[i];
+    const toml::table* table = root[section].as_table();
+    const toml::node* plugin = table ? table->get("plugin") : nullptr;
+    if (plugin == nullptr) {
+      diag.add(table, section + ".plugin", std::string("missing: name the ") + kind_name(kPluginKinds[i]) + " plugin");
+      continue;
+    }
+    if (!plugin->is_string()) {
+      diag.add(plugin, section + ".plugin", "expected string, got " + toml_type(*plugin));
+      continue;
+    }
+    const std::string name = plugin->as_string()->get();
+    try {
+      const PluginInfo& info = config.registry->info(kPluginKinds[i], name);
+      targets[i]->plugin = name;
+      targets[i]->settings = resolve_table(table, info.settings, section, {"plugin"}, diag);
+    } catch (const UnknownPlugin& e) {
+      diag.add(plugin, section + ".plugin", e.what());
+    }
+  }
+  diag.raise_if_any();
+  return config;
+}
+
+Settings resolve_settings(const SettingSchema& schema, const std::string& section,
+                          const std::vector<std::string>& assignments) {
+  Diagnostics diag("--set");
+  toml::table table;
+  for (const auto& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      diag.add_unplaced(a, "must look like key=value");
+      continue;
+    }
+    const std::string key = a.substr(0, eq);
+    diag.mark_override(section + "." + key, a);
+    toml::table value = parse_literal(a.substr(eq + 1), true);
+    table.insert_or_assign(key, std::move(*value.get("v")));
+  }
+  Settings settings = resolve_table(&table, schema, section, {}, diag);
+  diag.raise_if_any();
+  return settings;
+}
+
+std::string ExperimentConfig::resolved_toml() const {
+  std::ostringstream out;
+  out << "# Resolved experiment: every setting with its value (defaults filled in).\n";
+  out << "# Source: " << file.string() << "\n\n";
+  write_section(out, "experiment", "", experiment);
+  if (!plugin_paths.empty()) {
+    out << "[plugins]\npaths = [";
+    for (std::size_t i = 0; i < plugin_paths.size(); ++i)
+      out << (i ? ", " : "") << to_toml_literal(fs::absolute(plugin_paths[i]).string());
+    out << "]\n\n";
+  }
+  write_section(out, "simulator", simulator.plugin, simulator.settings);
+  write_section(out, "policy", policy.plugin, policy.settings);
+  write_section(out, "inference", inference.plugin, inference.settings);
+  write_section(out, "optimizer", optimizer.plugin, optimizer.settings);
+  write_section(out, "runner", "", runner);
+  return out.str();
+}
+
+}  // namespace ho2

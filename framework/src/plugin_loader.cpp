@@ -1,0 +1,252 @@
+// Plugin loading with Boost.DLL (header-only in Boost 1.74, std::filesystem paths).
+#include "ho2/plugin_loader.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>  // before boost/dll (notes: library_info needs it)
+
+#include <boost/dll/shared_library.hpp>
+
+#include "ho2/errors.hpp"
+#include "ho2/inference_engine.hpp"
+#include "ho2/optimizer.hpp"
+#include "ho2/plugin_api.hpp"
+#include "ho2/policy_head.hpp"
+#include "ho2/simulator.hpp"
+#include "ho2/text.hpp"
+#include "ho2/version.hpp"
+
+namespace ho2 {
+
+namespace fs = std::filesystem;
+
+struct PluginLibrary::Impl {
+  boost::dll::shared_library library;
+};
+
+const char* type_name(SettingType type) {
+  switch (type) {
+    case SettingType::Bool: return "bool";
+    case SettingType::Int: return "int";
+    case SettingType::Float: return "float";
+    case SettingType::String: return "string";
+    case SettingType::IntList: return "int list";
+    case SettingType::FloatList: return "float list";
+    case SettingType::StringList: return "string list";
+  }
+  return "unknown";
+}
+
+SettingSchema make_schema(const SettingSpec* specs, std::uint32_t count) {
+  SettingSchema schema;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const SettingSpec& s = specs[i];
+    SettingInfo info;
+    info.name = s.name ? s.name : "";
+    info.type = s.type;
+    info.required = s.default_toml == nullptr;
+    info.default_toml = s.default_toml ? s.default_toml : "";
+    info.min = s.min;
+    info.max = s.max;
+    info.meaning = s.meaning ? s.meaning : "";
+    if (s.choices != nullptr) {
+      std::stringstream in(s.choices);
+      for (std::string c; std::getline(in, c, '|');) info.choices.push_back(c);
+    }
+    schema.push_back(std::move(info));
+  }
+  return schema;
+}
+
+namespace {
+
+// ELF magic and type ET_DYN: tells "not a shared library" apart from "a shared
+// library the dynamic loader refused" (missing dependency, wrong architecture).
+bool is_elf_shared_object(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char header[18] = {};
+  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return false;
+  if (std::memcmp(header, "\x7f" "ELF", 4) != 0) return false;
+  const bool little = header[5] == 1;
+  const int type = little ? header[16] | (header[17] << 8) : (header[16] << 8) | header[17];
+  return type == 3;  // ET_DYN
+}
+
+std::string str(const char* s) { return s ? s : ""; }
+
+}  // namespace
+
+PluginLibrary::PluginLibrary(fs::path file) : file_(std::move(file)), impl_(std::make_shared<Impl>()) {}
+
+std::shared_ptr<PluginLibrary> PluginLibrary::open(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec) || fs::is_directory(path, ec))
+    throw PluginFileMissing(path.string(), "plugin file '" + path.string() + "' does not exist");
+  const fs::path file = fs::absolute(path);
+  if (!is_elf_shared_object(file))
+    throw NotASharedLibrary(file.string(), "'" + file.string() + "' is not a shared library (no ELF shared-object header)");
+
+  std::shared_ptr<PluginLibrary> lib(new PluginLibrary(file));
+  try {
+    // rtld_now: unresolved symbols fail here, as a typed error, not mid-run.
+    lib->impl_->library.load(file, boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw NotASharedLibrary(file.string(), "'" + file.string() + "' could not be loaded as a shared library: " + e.what());
+  }
+  if (!lib->impl_->library.has(kManifestSymbol))
+    throw NotAnHo2Plugin(file.string(), "'" + file.string() + "' is a shared library but not an ho2 plugin (it exports no " +
+                                            kManifestSymbol + ")");
+  // The manifest is constant-initialised plain data: reading it runs no plugin code.
+  const auto& manifest = lib->impl_->library.get_alias<const PluginManifest>(kManifestSymbol);
+  if (manifest.magic != kManifestMagic)
+    throw NotAnHo2Plugin(file.string(), "'" + file.string() + "' exports " + kManifestSymbol + " but its magic number is wrong");
+  if (manifest.abi_version != kAbiVersion)
+    throw AbiMismatch(file.string(), "'" + file.string() + "' was built for ho2 plugin ABI " +
+                                         std::to_string(manifest.abi_version) + " (framework " +
+                                         str(manifest.framework_version) + "); this framework (" + HO2_VERSION_STRING +
+                                         ") has ABI " + std::to_string(kAbiVersion) + ": rebuild the plugin");
+  lib->framework_version_ = str(manifest.framework_version);
+  for (std::uint32_t i = 0; i < manifest.num_plugins; ++i) {
+    const PluginDescriptor& d = manifest.plugins[i];
+    PluginInfo info;
+    info.kind = d.kind;
+    info.name = str(d.name);
+    info.version = str(d.version);
+    info.description = str(d.description);
+    info.file = file;
+    info.settings = make_schema(d.settings, d.num_settings);
+    const std::string symbol = factory_symbol(d.kind, info.name);
+    if (!lib->impl_->library.has(symbol))
+      throw NotAnHo2Plugin(file.string(), "'" + file.string() + "' declares " + kind_name(d.kind) + " '" + info.name +
+                                              "' but exports no factory " + symbol);
+    lib->plugins_.push_back(std::move(info));
+  }
+  return lib;
+}
+
+const PluginInfo* PluginLibrary::find(PluginKind kind, const std::string& name) const {
+  for (const auto& p : plugins_)
+    if (p.kind == kind && p.name == name) return &p;
+  return nullptr;
+}
+
+template <class T, class... Args>
+PluginPtr<T> PluginLibrary::create(const std::string& name, const Args&... args) const {
+  constexpr PluginKind kind = PluginTraits<T>::kind;
+  if (find(kind, name) == nullptr)
+    throw UnknownPlugin(std::string("'") + file_.string() + "' has no " + kind_name(kind) + " plugin '" + name + "'");
+  auto& factory = impl_->library.get_alias<typename PluginTraits<T>::Factory>(factory_symbol(kind, name));
+  T* object = nullptr;
+  try {
+    object = factory(args...);
+  } catch (const std::exception& e) {
+    throw FactoryError(file_.string(), std::string(kind_name(kind)) + " plugin '" + name + "' (" + file_.string() +
+                                           ") failed to start: " + e.what());
+  } catch (...) {
+    throw FactoryError(file_.string(), std::string(kind_name(kind)) + " plugin '" + name + "' (" + file_.string() +
+                                           ") failed to start with a non-standard exception");
+  }
+  if (object == nullptr)
+    throw FactoryError(file_.string(), std::string(kind_name(kind)) + " plugin '" + name + "' returned no object");
+  return PluginPtr<T>(object, PluginDeleter{impl_});
+}
+
+PluginPtr<Simulator> PluginLibrary::create_simulator(const std::string& name, const Settings& settings) const {
+  return create<Simulator>(name, settings);
+}
+PluginPtr<PolicyHead> PluginLibrary::create_policy(const std::string& name, const Settings& settings,
+                                                   const EnvSpec& env, std::uint64_t seed) const {
+  return create<PolicyHead>(name, settings, env, seed);
+}
+PluginPtr<InferenceEngine> PluginLibrary::create_inference(const std::string& name, const Settings& settings) const {
+  return create<InferenceEngine>(name, settings);
+}
+PluginPtr<Optimizer> PluginLibrary::create_optimizer(const std::string& name, const Settings& settings,
+                                                     const OptimizerContext& context) const {
+  return create<Optimizer>(name, settings, context);
+}
+
+// ---------------------------------------------------------------- registry
+
+std::vector<fs::path> PluginRegistry::search_path(const std::vector<fs::path>& config_paths) {
+  std::vector<fs::path> out(config_paths.begin(), config_paths.end());
+  if (const char* env = std::getenv("HO2_PLUGIN_PATH")) {
+    std::stringstream in(env);
+    for (std::string entry; std::getline(in, entry, ':');)
+      if (!entry.empty()) out.emplace_back(entry);
+  }
+  for (const fs::path& dir : {fs::path(HO2_BUILD_PLUGIN_DIR), fs::path(HO2_INSTALL_PLUGIN_DIR)}) {
+    std::error_code ec;
+    if (fs::is_directory(dir, ec)) out.push_back(dir);
+  }
+  return out;
+}
+
+PluginRegistry::PluginRegistry(const std::vector<fs::path>& search_path) {
+  std::vector<fs::path> seen;
+  for (const auto& entry : search_path) {
+    std::error_code ec;
+    std::vector<fs::path> files;
+    if (fs::is_directory(entry, ec)) {
+      for (const auto& f : fs::directory_iterator(entry, ec)) {
+        const std::string n = f.path().filename().string();
+        if (n.rfind("libho2_", 0) == 0 && f.path().extension() == ".so") files.push_back(f.path());
+      }
+      std::sort(files.begin(), files.end());
+    } else {
+      files.push_back(entry);  // a file entry, or a missing one: open() reports it
+    }
+    for (const auto& f : files) {
+      const fs::path canonical = fs::weakly_canonical(f, ec);
+      // The same folder reached twice (config path and build folder) is not a duplicate.
+      if (std::find(seen.begin(), seen.end(), canonical) != seen.end()) continue;
+      seen.push_back(canonical);
+      add(PluginLibrary::open(f));
+    }
+  }
+}
+
+void PluginRegistry::add(std::shared_ptr<PluginLibrary> library) {
+  for (const auto& p : library->plugins())
+    for (const auto& other : libraries_)
+      if (const PluginInfo* q = other->find(p.kind, p.name))
+        throw DuplicatePlugin(library->file().string(),
+                              std::string("two plugins register ") + kind_name(p.kind) + " '" + p.name +
+                                  "': " + q->file.string() + " and " + p.file.string());
+  libraries_.push_back(std::move(library));
+}
+
+std::vector<const PluginInfo*> PluginRegistry::plugins() const {
+  std::vector<const PluginInfo*> out;
+  for (const auto& lib : libraries_)
+    for (const auto& p : lib->plugins()) out.push_back(&p);
+  return out;
+}
+
+std::vector<const PluginInfo*> PluginRegistry::plugins(PluginKind kind) const {
+  std::vector<const PluginInfo*> out;
+  for (const PluginInfo* p : plugins())
+    if (p->kind == kind) out.push_back(p);
+  return out;
+}
+
+const PluginLibrary& PluginRegistry::library(PluginKind kind, const std::string& name) const {
+  for (const auto& lib : libraries_)
+    if (lib->find(kind, name)) return *lib;
+  std::vector<std::string> names;
+  for (const PluginInfo* p : plugins(kind)) names.push_back(p->name);
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw UnknownPlugin(std::string("no ") + kind_name(kind) + " plugin named '" + name + "'" + did_you_mean(name, names) +
+                      "; known: " + (known.empty() ? "none" : known));
+}
+
+const PluginInfo& PluginRegistry::info(PluginKind kind, const std::string& name) const {
+  return *library(kind, name).find(kind, name);
+}
+
+}  // namespace ho2

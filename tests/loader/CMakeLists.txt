@@ -1,0 +1,24 @@
+# Loader and config tests, with small deliberately broken plugins built here (into
+# this folder, never into build/plugins/, so discovery of real plugins is unaffected).
+set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+
+function(loader_test_plugin name)
+  add_library(${name} MODULE plugins/${name}.cpp)
+  set_target_properties(${name} PROPERTIES PREFIX lib OUTPUT_NAME ho2_${name}
+                                           LIBRARY_OUTPUT_DIRECTORY ${test_plugin_dir}/${name}
+                                           CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_link_libraries(${name} PRIVATE ho2_framework)
+endfunction()
+
+set(broken_plugins good_sim duplicate_sim abi_mismatch no_manifest throwing_factory missing_factory)
+foreach(p ${broken_plugins})
+  loader_test_plugin(${p})
+endforeach()
+
+ho2_add_test(NAME test_loader SOURCES test_loader.cpp)
+ho2_add_test(NAME test_config SOURCES test_config.cpp)
+foreach(t test_loader test_config)
+  add_dependencies(${t} ${broken_plugins})
+  target_compile_definitions(${t} PRIVATE HO2_TEST_PLUGIN_DIR="${test_plugin_dir}"
+                                          HO2_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endforeach()
