@@ -1,0 +1,83 @@
+<!-- Ant, written for HO2 to reproduce the body of Gym's Ant-v3/v4 (ant.xml): a 0.25 m
+     sphere torso on a free joint and four two-segment legs (hip about z, ankle about
+     the leg's horizontal normal), same ranges, gears 150, density 5, contact margin,
+     timestep and integrator. 14 bodies (world included), so the clipped external
+     contact forces cfrc_ext add 14 x 6 = 84 observation entries. MuJoCo 2.x fills
+     cfrc_ext only when something needs it: the torso accelerometer below makes every
+     forward pass run mj_rnePostConstraint, so cfrc_ext holds the contact forces of the
+     last physics step. Frame skip 5 is applied by the task (control dt = 0.05 s). -->
+<mujoco model="ant">
+  <compiler angle="degree" inertiafromgeom="true"/>
+  <option integrator="RK4" timestep="0.01"/>
+  <default>
+    <joint armature="1" damping="1" limited="true"/>
+    <geom conaffinity="0" condim="3" density="5.0" friction="1 0.5 0.5" margin="0.01" rgba="0.8 0.6 0.4 1"/>
+  </default>
+  <worldbody>
+    <geom name="floor" type="plane" conaffinity="1" condim="3" pos="0 0 0" size="40 40 40"
+          rgba="0.8 0.9 0.8 1"/>
+    <body name="torso" pos="0 0 0.75">
+      <geom name="torso_geom" type="sphere" pos="0 0 0" size="0.25"/>
+      <site name="torso_site" pos="0 0 0" size="0.01"/>
+      <joint name="root" type="free" armature="0" damping="0" limited="false" margin="0.01"/>
+      <body name="front_left_leg" pos="0 0 0">
+        <geom name="aux_1_geom" type="capsule" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
+        <body name="aux_1" pos="0.2 0.2 0">
+          <joint name="hip_1" type="hinge" axis="0 0 1" range="-30 30"/>
+          <geom name="left_leg_geom" type="capsule" fromto="0 0 0 0.2 0.2 0" size="0.08"/>
+          <body name="lower_leg_1" pos="0.2 0.2 0">
+            <joint name="ankle_1" type="hinge" axis="-1 1 0" range="30 70"/>
+            <geom name="left_ankle_geom" type="capsule" fromto="0 0 0 0.4 0.4 0" size="0.08"/>
+          </body>
+        </body>
+      </body>
+      <body name="front_right_leg" pos="0 0 0">
+        <geom name="aux_2_geom" type="capsule" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
+        <body name="aux_2" pos="-0.2 0.2 0">
+          <joint name="hip_2" type="hinge" axis="0 0 1" range="-30 30"/>
+          <geom name="right_leg_geom" type="capsule" fromto="0 0 0 -0.2 0.2 0" size="0.08"/>
+          <body name="lower_leg_2" pos="-0.2 0.2 0">
+            <joint name="ankle_2" type="hinge" axis="1 1 0" range="-70 -30"/>
+            <geom name="right_ankle_geom" type="capsule" fromto="0 0 0 -0.4 0.4 0" size="0.08"/>
+          </body>
+        </body>
+      </body>
+      <body name="back_leg" pos="0 0 0">
+        <geom name="aux_3_geom" type="capsule" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
+        <body name="aux_3" pos="-0.2 -0.2 0">
+          <joint name="hip_3" type="hinge" axis="0 0 1" range="-30 30"/>
+          <geom name="back_leg_geom" type="capsule" fromto="0 0 0 -0.2 -0.2 0" size="0.08"/>
+          <body name="lower_leg_3" pos="-0.2 -0.2 0">
+            <joint name="ankle_3" type="hinge" axis="-1 1 0" range="-70 -30"/>
+            <geom name="third_ankle_geom" type="capsule" fromto="0 0 0 -0.4 -0.4 0" size="0.08"/>
+          </body>
+        </body>
+      </body>
+      <body name="right_back_leg" pos="0 0 0">
+        <geom name="aux_4_geom" type="capsule" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
+        <body name="aux_4" pos="0.2 -0.2 0">
+          <joint name="hip_4" type="hinge" axis="0 0 1" range="-30 30"/>
+          <geom name="rightback_leg_geom" type="capsule" fromto="0 0 0 0.2 -0.2 0" size="0.08"/>
+          <body name="lower_leg_4" pos="0.2 -0.2 0">
+            <joint name="ankle_4" type="hinge" axis="1 1 0" range="30 70"/>
+            <geom name="fourth_ankle_geom" type="capsule" fromto="0 0 0 0.4 -0.4 0" size="0.08"/>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <sensor>
+    <accelerometer name="torso_accelerometer" site="torso_site"/>
+  </sensor>
+  <!-- Gym's actuator order: leg 4, leg 1, leg 2, leg 3 (hip then ankle). -->
+  <actuator>
+    <motor joint="hip_4" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="ankle_4" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="hip_1" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="ankle_1" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="hip_2" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="ankle_2" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="hip_3" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor joint="ankle_3" gear="150" ctrllimited="true" ctrlrange="-1 1"/>
+  </actuator>
+</mujoco>
