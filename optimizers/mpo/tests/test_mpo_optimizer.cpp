@@ -1,0 +1,183 @@
+// MpoOptimizer end to end on a tiny linear option policy: conformance (metrics,
+// policy change, determinism, save/load) for flat, mixture and option policies and
+// for every critic target; KLs of identical policies; the trust regions holding
+// under tiny epsilons; the temperature found by the optimizer's dual steps.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ho2/ad/adam.hpp"
+#include "ho2/ad/serialization.hpp"
+#include "ho2/conformance.hpp"
+#include "../dual_variables.hpp"
+#include "../temperature.hpp"
+#include "learner_fixture.hpp"
+
+namespace {
+
+ho2::ConformanceReport conformance(mpo_test::PolicyKind kind, const std::vector<std::string>& settings) {
+  ho2::OptimizerConformanceOptions o;
+  o.num_options = kind.options;
+  o.controller = kind.controller;
+  o.terminations = kind.terminations;
+  o.subject = "mpo";
+  return ho2::check_optimizer(
+      [&](const ho2::OptimizerContext& c) {
+        return ho2::make_local<ho2::Optimizer>(new ho2::MpoOptimizer(mpo_test::mpo_settings(settings), c));
+      },
+      o);
+}
+
+std::string summary(const ho2::ConformanceReport& r) {
+  std::string s;
+  for (const auto& c : r.checks) s += c.name + ": " + (c.passed ? "pass" : "FAIL") + " (" + c.detail + ")\n";
+  return s;
+}
+
+const std::vector<std::string> kSmall = {"critic_torso=[32, 32]", "action_samples=5"};
+
+}  // namespace
+
+TEST_CASE("mpo passes the optimizer conformance suite for flat, mixture and option policies") {
+  for (mpo_test::PolicyKind kind : {mpo_test::PolicyKind{1, false, false}, mpo_test::PolicyKind{3, true, false},
+                                    mpo_test::PolicyKind{3, true, true}}) {
+    const auto report = conformance(kind, kSmall);
+    INFO("K=" << kind.options << " terminations=" << kind.terminations << "\n" << summary(report));
+    CHECK(report.passed());
+  }
+}
+
+TEST_CASE("mpo passes the conformance suite with n-step, Retrace, per-task heads and the action penalty") {
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"critic_target=\"nstep\"", "n_step=2"},
+        std::vector<std::string>{"critic_target=\"retrace\"", "retrace_lambda=0.9"},
+        std::vector<std::string>{"critic_head=[8]", "action_penalty=true", "max_grad_norm=0.0"}}) {
+    std::vector<std::string> settings = kSmall;
+    settings.insert(settings.end(), extra.begin(), extra.end());
+    const auto report = conformance({3, true, true}, settings);
+    INFO(extra.front() << "\n" << summary(report));
+    CHECK(report.passed());
+  }
+}
+
+TEST_CASE("all KL terms are zero while online and target policies are identical") {
+  mpo_test::MpoLearner l(mpo_test::two_task_env(), {3, true, true}, kSmall);
+  const auto m = l.optimizer->step(mpo_test::random_batch(l.env, 4, 6, 3, 7));
+  for (const char* kl : {"kl_mean", "kl_cov", "kl_controller", "kl_termination"}) CHECK(mpo_test::metric(m, kl) == 0.0);
+  CHECK(mpo_test::metric(m, "option_entropy") > 0.0);
+  CHECK(mpo_test::metric(m, "termination_rate") > 0.0);
+  CHECK(mpo_test::metric(m, "termination_rate") < 1.0);
+}
+
+TEST_CASE("flat and mixture policies report zero for their absent components") {
+  mpo_test::MpoLearner flat(mpo_test::two_task_env(), {1, false, false}, kSmall);
+  const auto m = flat.optimizer->step(mpo_test::random_batch(flat.env, 3, 4, 1, 2));
+  for (const char* name : {"kl_controller", "kl_termination", "dual_controller", "dual_termination", "option_entropy",
+                           "termination_rate"})
+    CHECK(mpo_test::metric(m, name) == 0.0);
+  mpo_test::MpoLearner mixture(mpo_test::two_task_env(), {3, true, false}, kSmall);
+  const auto mm = mixture.optimizer->step(mpo_test::random_batch(mixture.env, 3, 4, 3, 2));
+  CHECK(mpo_test::metric(mm, "dual_controller") > 0.0);
+  CHECK(mpo_test::metric(mm, "dual_termination") == 0.0);
+}
+
+TEST_CASE("trust regions: with large multipliers every KL stays within its tiny epsilon") {
+  // The target never syncs during the test, so the KLs measure the accumulated
+  // drift of 40 policy steps. With the multipliers started large (and their Adam
+  // steps too small to shrink them meaningfully), every KL stays below its bound;
+  // with near-zero multipliers the same steps break the bounds, so the
+  // constraints, not the step size, keep the policy close. (Adam moves every
+  // parameter by about the learning rate per step whatever the multiplier, which
+  // sets a floor under the reachable KL: the learning rate is chosen below it.)
+  const std::vector<std::string> bounds = {"epsilon_mu=5e-5", "epsilon_sigma=1e-5", "epsilon_alpha=5e-5",
+                                           "epsilon_t=1e-5", "target_period=100000", "policy_learning_rate=1e-3"};
+  auto run = [&](const std::string& dual) {
+    std::vector<std::string> s = kSmall;
+    s.insert(s.end(), bounds.begin(), bounds.end());
+    for (const char* name : {"initial_dual_mean", "initial_dual_cov", "initial_dual_controller", "initial_dual_termination"})
+      s.push_back(std::string(name) + "=" + dual);
+    mpo_test::MpoLearner l(mpo_test::two_task_env(), {3, true, true}, s);
+    const ho2::SegmentBatch batch = mpo_test::random_batch(l.env, 4, 8, 3, 11);
+    ho2::Metrics m;
+    std::vector<double> worst(4, 0.0);
+    for (int i = 0; i < 41; ++i) {
+      m = l.optimizer->step(batch);
+      int k = 0;
+      for (const char* kl : {"kl_mean", "kl_cov", "kl_controller", "kl_termination"})
+        worst[k] = std::max(worst[k], mpo_test::metric(m, kl)), ++k;
+    }
+    return worst;
+  };
+  const std::vector<double> eps = {5e-5, 1e-5, 5e-5, 1e-5};
+  const std::vector<double> held = run("1e5");
+  const std::vector<double> free = run("1e-6");
+  for (int k = 0; k < 4; ++k) {
+    MESSAGE("component " << k << ": constrained " << held[k] << ", unconstrained " << free[k] << ", epsilon " << eps[k]);
+    CHECK(held[k] <= eps[k] * 1.1);
+    CHECK(free[k] > eps[k]);
+  }
+}
+
+TEST_CASE("the temperature from the optimizer's dual steps matches a golden-section minimum of g(eta)") {
+  // The optimizer's dual update: Adam (lr 1e-2) on the log-parameter p with
+  // dg/dp = g'(eta) sigmoid(p), eta = softplus(p) + 1e-8 (update_duals).
+  ho2::Rng rng(21);
+  ho2::Matrix q(64, 20);
+  for (Eigen::Index i = 0; i < q.size(); ++i) q.data()[i] = static_cast<float>(3.0 * rng.normal() + 0.5 * (i % 7));
+  const std::vector<float> w(64, 1.0f / 64.0f);
+  const double epsilon = 0.1;
+  ho2::ParameterSet duals;
+  ho2::Parameter& p = duals.add("dual.temperature", 1, 1);
+  p.value(0, 0) = ho2::mpo::dual_log_param(10.0);
+  ho2::Adam adam(duals, ho2::AdamOptions{1e-2});
+  for (int i = 0; i < 6000; ++i) {
+    const double pv = p.value(0, 0);
+    p.grad(0, 0) = static_cast<float>(ho2::mpo::temperature_dual(q, w, ho2::mpo::dual_value(pv), epsilon).derivative *
+                                      ho2::mpo::dual_slope(pv));
+    adam.step();
+    ho2::mpo::floor_duals(duals);
+  }
+  const double eta = ho2::mpo::dual_value(p.value(0, 0));
+
+  auto g = [&](double e) { return ho2::mpo::temperature_dual(q, w, e, epsilon).value; };
+  double lo = 1e-3, hi = 100.0;
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  for (int i = 0; i < 200; ++i) {
+    const double a = hi - phi * (hi - lo), b = lo + phi * (hi - lo);
+    (g(a) < g(b) ? hi : lo) = g(a) < g(b) ? b : a;
+  }
+  const double best = 0.5 * (lo + hi);
+  INFO("adam eta " << eta << ", golden-section eta " << best);
+  CHECK(eta == doctest::Approx(best).epsilon(0.02));
+  CHECK(g(eta) == doctest::Approx(g(best)).epsilon(1e-4));
+}
+
+TEST_CASE("a resumed optimizer continues identically for several steps") {
+  const ho2::EnvSpec env = mpo_test::two_task_env();
+  mpo_test::MpoLearner a(env, {3, true, true}, kSmall, 5);
+  const ho2::SegmentBatch b1 = mpo_test::random_batch(env, 3, 4, 3, 1), b2 = mpo_test::random_batch(env, 3, 4, 3, 2);
+  a.optimizer->step(b1);
+  std::stringstream state;
+  a.optimizer->save(state);
+  mpo_test::MpoLearner b(env, {3, true, true}, kSmall, 99);
+  b.policy.parameters().copy_from(a.policy.parameters());
+  b.optimizer->load(state);
+  for (int i = 0; i < 3; ++i) {
+    const auto ma = a.optimizer->step(i % 2 ? b1 : b2), mb = b.optimizer->step(i % 2 ? b1 : b2);
+    for (std::size_t k = 0; k < ma.size(); ++k) CHECK(ma[k].second == mb[k].second);
+  }
+  // A stream of another shape (flat policy, fewer parameters) is rejected and
+  // leaves the optimizer as it was.
+  mpo_test::MpoLearner flat(env, {1, false, false}, kSmall, 5);
+  std::stringstream flat_state;
+  flat.optimizer->save(flat_state);
+  std::stringstream before;
+  b.optimizer->save(before);
+  CHECK_THROWS_AS(b.optimizer->load(flat_state), ho2::SerializationError);
+  std::stringstream after;
+  b.optimizer->save(after);
+  CHECK(before.str() == after.str());
+}
