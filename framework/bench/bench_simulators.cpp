@@ -25,6 +25,7 @@
 #include "ho2/plugin_loader.hpp"
 #include "ho2/rng.hpp"
 #include "ho2/simulator.hpp"
+#include "bullet_scene.hpp"
 #include "mujoco_task.hpp"
 #include "task_table.hpp"
 
@@ -154,11 +155,58 @@ void bench_mujoco(const std::filesystem::path& plugin_dir) {
   }
 }
 
+// The raw Bullet loop: the scene the plugin builds for an episode (world, walls,
+// body; simulators/bullet/bullet_scene.hpp), `substeps` x { motor torques;
+// stepSimulation } per control step, nothing else: no sensors, observation,
+// reward or blow-up checks.
+double raw_bullet_steps_per_second(const ho2::Settings& settings, const std::vector<float>& actions,
+                                   int action_size, double seconds) {
+  ho2::BulletSceneConfig config;
+  config.body = settings.get_string("body") == "ant" ? ho2::BulletBodyKind::Ant : ho2::BulletBodyKind::Ball;
+  config.room_half_size = settings.get_float("room_half_size");
+  config.physics_dt = settings.get_float("physics_dt");
+  config.substeps = static_cast<int>(settings.get_int("substeps"));
+  ho2::BulletScene scene(config, ho2::BulletSpawn{});
+  int next = 0;
+  return steps_per_second(seconds, [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      const std::span<const float> a(actions.data() + next * action_size, action_size);
+      next = (next + 1) % kActionTable;
+      for (int k = 0; k < config.substeps; ++k) {
+        scene.body().apply_action(a);
+        scene.world().stepSimulation(config.physics_dt, 0);
+      }
+    }
+  });
+}
+
+void bench_bullet(const std::filesystem::path& plugin_dir) {
+  const auto library = ho2::PluginLibrary::open(plugin_dir / "libho2_bullet.so");
+  const ho2::PluginInfo* info = library->find(ho2::PluginKind::Simulator, "bullet");
+  if (info == nullptr) throw std::runtime_error("libho2_bullet.so has no simulator 'bullet'");
+  for (const std::string& task : choices_of(*info, "task")) {
+    for (const std::string& body : choices_of(*info, "body")) {
+      const ho2::Settings settings =
+          ho2::resolve_settings(info->settings, "simulator", {"task=" + task, "body=" + body});
+      auto sim = library->create_simulator("bullet", settings);
+      const int action_size = sim->spec().action_size;
+      const std::vector<float> actions = random_actions(sim->spec(), 1);
+      plugin_steps_per_second(*sim, actions, kWarmupSeconds);
+      Row row{"bullet_" + task + "_" + body};
+      row.plugin_steps_per_s = plugin_steps_per_second(*sim, actions, kSecondsPerLoop);
+      raw_bullet_steps_per_second(settings, actions, action_size, kWarmupSeconds);
+      row.raw_steps_per_s = raw_bullet_steps_per_second(settings, actions, action_size, kSecondsPerLoop);
+      print(row);
+    }
+  }
+}
+
 }  // namespace
 
 int main() {
   try {
     bench_mujoco(HO2_BENCH_PLUGIN_DIR);
+    bench_bullet(HO2_BENCH_PLUGIN_DIR);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_simulators: %s\n", e.what());
     return 1;

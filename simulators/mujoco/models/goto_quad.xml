@@ -24,7 +24,7 @@
           <joint name="fl_hip_yaw" type="hinge" axis="0 0 1" range="-30 30"/>
           <geom name="fl_hip" fromto="0 0 0 0.1 0.1 0"/>
           <body name="fl_thigh" pos="0.1 0.1 0">
-            <joint name="fl_hip_pitch" type="hinge" axis="-1 1 0" range="-30 30"/>
+            <joint name="fl_hip_pitch" type="hinge" axis="-1 1 0" range="0 40"/>
             <geom name="fl_thigh" fromto="0 0 0 0.2 0.2 0"/>
             <body name="fl_shin" pos="0.2 0.2 0">
               <joint name="fl_knee" type="hinge" axis="-1 1 0" range="30 70"/>
@@ -40,7 +40,7 @@
           <joint name="fr_hip_yaw" type="hinge" axis="0 0 1" range="-30 30"/>
           <geom name="fr_hip" fromto="0 0 0 0.1 -0.1 0"/>
           <body name="fr_thigh" pos="0.1 -0.1 0">
-            <joint name="fr_hip_pitch" type="hinge" axis="1 1 0" range="-30 30"/>
+            <joint name="fr_hip_pitch" type="hinge" axis="1 1 0" range="0 40"/>
             <geom name="fr_thigh" fromto="0 0 0 0.2 -0.2 0"/>
             <body name="fr_shin" pos="0.2 -0.2 0">
               <joint name="fr_knee" type="hinge" axis="1 1 0" range="30 70"/>
@@ -56,7 +56,7 @@
           <joint name="bl_hip_yaw" type="hinge" axis="0 0 1" range="-30 30"/>
           <geom name="bl_hip" fromto="0 0 0 -0.1 0.1 0"/>
           <body name="bl_thigh" pos="-0.1 0.1 0">
-            <joint name="bl_hip_pitch" type="hinge" axis="-1 -1 0" range="-30 30"/>
+            <joint name="bl_hip_pitch" type="hinge" axis="-1 -1 0" range="0 40"/>
             <geom name="bl_thigh" fromto="0 0 0 -0.2 0.2 0"/>
             <body name="bl_shin" pos="-0.2 0.2 0">
               <joint name="bl_knee" type="hinge" axis="-1 -1 0" range="30 70"/>
@@ -72,7 +72,7 @@
           <joint name="br_hip_yaw" type="hinge" axis="0 0 1" range="-30 30"/>
           <geom name="br_hip" fromto="0 0 0 -0.1 -0.1 0"/>
           <body name="br_thigh" pos="-0.1 -0.1 0">
-            <joint name="br_hip_pitch" type="hinge" axis="1 -1 0" range="-30 30"/>
+            <joint name="br_hip_pitch" type="hinge" axis="1 -1 0" range="0 40"/>
             <geom name="br_thigh" fromto="0 0 0 -0.2 -0.2 0"/>
             <body name="br_shin" pos="-0.2 -0.2 0">
               <joint name="br_knee" type="hinge" axis="1 -1 0" range="30 70"/>

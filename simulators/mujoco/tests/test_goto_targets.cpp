@@ -199,7 +199,7 @@ TEST_CASE("ant and quad: zero action keeps the body upright on its legs") {
       if (r.terminated) break;
     }
     CHECK(at(*sim, e.obs, "proprio", 3) > 0.95f);  // torso z axis, world z component
-    CHECK(at(*sim, e.obs, "proprio", 0) > 0.2f);   // torso height
+    CHECK(at(*sim, e.obs, "proprio", 0) > 0.3f);   // torso (radius 0.25) clear of the floor
     // At rest the accelerometer reads gravity, +9.81 along the torso's z axis.
     const int acc = std::string(body) == "ant" ? 32 : 40;
     CHECK(at(*sim, e.obs, "proprio", acc + 2) == doctest::Approx(9.81f).epsilon(0.05));
