@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -238,4 +241,48 @@ TEST_CASE("ant and quad: a foot inside the active target's square pays +60 and e
     }
     CHECK(found == 3);
   }
+}
+
+TEST_CASE("a physics blow-up truncates with blew_up, reports finite values and allows a reset") {
+  // A copy of the ball model with an absurd roll gear, in its own model_dir: the
+  // spin explodes past the speed limit within a few steps.
+  const std::filesystem::path source = std::filesystem::path(HO2_SOURCE_DIR) / "simulators/mujoco/models";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "ho2_test_goto_blowup";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(source / "goto_room.xml", dir / "goto_room.xml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ifstream in(source / "goto_ball.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string gear = "name=\"roll\" joint=\"roll\" gear=\"2\"";
+  REQUIRE(xml.find(gear) != std::string::npos);
+  xml.replace(xml.find(gear), gear.size(), "name=\"roll\" joint=\"roll\" gear=\"1e9\"");
+  std::ofstream(dir / "goto_ball.xml") << xml;
+
+  // MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working
+  // folder: keep it in the temporary one.
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  auto sim = make_goto("ball", {"model_dir=\"" + dir.string() + "\""});
+  Episode e(*sim);
+  sim->reset(1, 0, e.obs);
+  const std::vector<float> spin = {0.0f, 1.0f};
+  ho2::StepResult r;
+  int steps = 0;
+  for (; steps < 50 && !r.blew_up; ++steps) {
+    r = sim->step(spin, e.obs, e.rewards);
+    REQUIRE(finite(e.obs));
+    REQUIRE(finite(e.rewards));
+  }
+  CHECK(r.blew_up);
+  CHECK(r.truncated);
+  CHECK(!r.terminated);
+  CHECK(steps < 5);
+  CHECK(std::all_of(e.rewards.begin(), e.rewards.end(), [](float x) { return x == 0.0f; }));
+  CHECK_THROWS_AS(sim->step(spin, e.obs, e.rewards), std::logic_error);  // the episode is over
+  sim->reset(2, 1, e.obs);
+  CHECK(finite(e.obs));
+  const std::vector<float> still = {0.0f, 0.0f};
+  CHECK(!sim->step(still, e.obs, e.rewards).blew_up);
+  std::filesystem::current_path(cwd);
+  std::filesystem::remove_all(dir);
 }
