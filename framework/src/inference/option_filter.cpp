@@ -66,8 +66,12 @@ void option_filter_backward(BasicTape<T>& tape, int id) {
       for (int t = L.steps - 1; t >= 0; --t) {
         const Eigen::Index r = Eigen::Index(t) * B + b;
         // The output marginalises the switch count: P(o) = logsumexp_n A(n, o).
-        for (int n = 0; n < L.layers; ++n)
-          for (int o = 0; o < k; ++o) ga[n * k + o] += G(r, o) * detail::exp_ratio(A(r, n * k + o), P(r, o));
+        if (L.layers == 1) {
+          for (int o = 0; o < k; ++o) ga[o] += G(r, o);
+        } else {
+          for (int n = 0; n < L.layers; ++n)
+            for (int o = 0; o < k; ++o) ga[n * k + o] += G(r, o) * detail::exp_ratio(A(r, n * k + o), P(r, o));
+        }
         if (t == 0) {
           // alpha_0 = pi_C on layer 0; the other layers are constant -inf.
           for (int o = 0; o < k; ++o) glc(r, o) += ga[static_cast<std::size_t>(o)];
@@ -191,6 +195,10 @@ BasicVar<T> option_filter(BasicTape<T>& tape, const OptionFilterInput<T>& in) {
           const T z = hi + std::log(s);
           X(r, L.z_col()) = z;
           for (int j = 0; j < kl; ++j) A(r, j) -= z;
+        }
+        if (layers == 1) {  // nothing to marginalise
+          for (int o = 0; o < k; ++o) P(r, o) = A(r, o);
+          continue;
         }
         for (int o = 0; o < k; ++o) {
           T hi = detail::neg_inf<T>();

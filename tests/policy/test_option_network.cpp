@@ -1,0 +1,211 @@
+// OptionNetwork: initial mean spread (seed B.1) and scale, information asymmetry
+// (a part's output ignores groups it does not see), multi-task heads, settings.
+#include <doctest/doctest.h>
+
+#include "ho2/experiment_config.hpp"
+#include "ho2/plugin_loader.hpp"
+#include "ho2/policy/network_settings.hpp"
+#include "ho2/policy/option_network.hpp"
+
+namespace ho2 {
+namespace {
+
+// proprio (3) | target (2) | task (2): three groups as information asymmetry splits them.
+EnvSpec env_with_groups(int tasks = 2) {
+  EnvSpec env;
+  env.groups = {{"proprio", 0, 3}, {"target", 3, 2}, {"task", 5, 2}};
+  env.observation_size = 7;
+  env.action_size = 2;
+  env.action_low = {-1.f, 0.f};
+  env.action_high = {1.f, 4.f};
+  for (int t = 0; t < tasks; ++t) env.task_names.push_back("task" + std::to_string(t));
+  return env;
+}
+
+Matrix random_obs(std::uint64_t seed, int rows, int cols) {
+  Rng rng(seed);
+  Matrix m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<float>(2 * rng.uniform() - 1);
+  return m;
+}
+
+struct Net {
+  ParameterSet params;
+  Rng rng;
+  OptionNetwork<float> net;
+  Net(const OptionNetworkConfig& c, const EnvSpec& env, std::uint64_t seed = 1) : rng(seed), net(params, c, env, rng) {}
+};
+
+struct Values {
+  Matrix mean, stddev, controller, termination;
+};
+
+Values run(Net& n, const Matrix& obs, std::span<const int> task = {}) {
+  Tape tape;
+  const OptionNetworkOutput<float> o = n.net.forward(tape, obs, task);
+  Values v{tape.value(o.mean), tape.value(o.stddev), {}, {}};
+  if (o.controller_logits) v.controller = tape.value(*o.controller_logits);
+  if (o.termination_logits) v.termination = tape.value(*o.termination_logits);
+  return v;
+}
+
+float max_diff(const Matrix& a, const Matrix& b) { return (a - b).cwiseAbs().maxCoeff(); }
+
+}  // namespace
+
+TEST_CASE("option means start spread between the action bounds, scales at init_scale") {
+  OptionNetworkConfig c;
+  c.num_options = 4;
+  for (bool head : {false, true}) {
+    c.head = head ? std::vector<int>{16} : std::vector<int>{};
+    Net n(c, env_with_groups());
+    const Values v = run(n, random_obs(2, 8, 7));
+    const float lo[2] = {-1.f, 0.f}, hi[2] = {1.f, 4.f};
+    for (int o = 0; o < 4; ++o)
+      for (int d = 0; d < 2; ++d) {
+        const float want = lo[d] + (o + 0.5f) / 4.f * (hi[d] - lo[d]);
+        INFO("head layers " << head << " option " << o << " dim " << d);
+        CHECK((v.mean.col(o * 2 + d).array() - want).abs().maxCoeff() < 0.05f * (hi[d] - lo[d]));
+      }
+    CHECK((v.stddev.array() - float(c.init_scale + c.min_scale)).abs().maxCoeff() < 0.02f);
+  }
+  c.spread_option_means = false;
+  Net flat(c, env_with_groups());
+  const Values v = run(flat, random_obs(2, 8, 7));
+  CHECK((v.mean.col(0).array() - 0.f).abs().maxCoeff() < 0.1f);
+  CHECK((v.mean.col(1).array() - 2.f).abs().maxCoeff() < 0.2f);
+}
+
+TEST_CASE("the stddev never falls below min_scale") {
+  OptionNetworkConfig c;
+  c.num_options = 2;
+  c.torso = {8};
+  c.min_scale = 0.25;
+  Net n(c, env_with_groups());
+  // Drive the scale layer's pre-activation far negative.
+  n.params.get("options.scale.bias").value.setConstant(-50.f);
+  const Values v = run(n, random_obs(3, 5, 7));
+  CHECK(v.stddev.minCoeff() >= 0.25f);
+  CHECK(v.stddev.allFinite());
+}
+
+TEST_CASE("information asymmetry: a part's outputs ignore the groups it does not see") {
+  OptionNetworkConfig c;
+  c.num_options = 3;
+  c.torso = {16, 16};
+  c.option_groups = {"proprio"};
+  c.controller_groups = {"proprio", "task"};
+  c.termination_groups = {"proprio", "target"};
+  Net n(c, env_with_groups());
+  CHECK(n.net.option_columns() == std::vector<int>{0, 1, 2});
+  CHECK(n.net.controller_columns() == std::vector<int>{0, 1, 2, 5, 6});
+  CHECK(n.net.termination_columns() == std::vector<int>{0, 1, 2, 3, 4});
+  const Matrix obs = random_obs(4, 6, 7);
+  const Values base = run(n, obs);
+
+  Matrix task_changed = obs;
+  task_changed.middleCols(5, 2).setConstant(3.f);
+  const Values t = run(n, task_changed);
+  CHECK(max_diff(t.mean, base.mean) == 0.f);
+  CHECK(max_diff(t.stddev, base.stddev) == 0.f);
+  CHECK(max_diff(t.termination, base.termination) == 0.f);
+  CHECK(max_diff(t.controller, base.controller) > 0.f);
+
+  Matrix target_changed = obs;
+  target_changed.middleCols(3, 2).setConstant(-3.f);
+  const Values g = run(n, target_changed);
+  CHECK(max_diff(g.mean, base.mean) == 0.f);
+  CHECK(max_diff(g.controller, base.controller) == 0.f);
+  CHECK(max_diff(g.termination, base.termination) > 0.f);
+
+  Matrix proprio_changed = obs;
+  proprio_changed.col(0).array() += 1.f;
+  CHECK(max_diff(run(n, proprio_changed).mean, base.mean) > 0.f);
+
+  // Parts that see the same groups share one torso; here three torsos exist.
+  CHECK(n.params.find("torso.0.weight") != nullptr);
+  CHECK(n.params.find("torso1.0.weight") != nullptr);
+  CHECK(n.params.find("torso2.0.weight") != nullptr);
+  OptionNetworkConfig shared;
+  shared.torso = {8};
+  Net one(shared, env_with_groups());
+  CHECK(one.params.find("torso1.0.weight") == nullptr);
+
+  OptionNetworkConfig bad;
+  bad.option_groups = {"vision"};
+  CHECK_THROWS_AS(Net(bad, env_with_groups()), std::invalid_argument);
+}
+
+TEST_CASE("multi-task heads: controller and terminations per task, options shared") {
+  OptionNetworkConfig c;
+  c.num_options = 3;
+  c.torso = {16};
+  c.head = {8};
+  c.multi_task_heads = true;
+  Net n(c, env_with_groups(3));
+  CHECK(n.params.get("controller.0.bias").value.rows() == 3);  // one bias row per task
+  Matrix obs(3, 7);
+  obs.rowwise() = random_obs(5, 1, 7).row(0);  // one state, three tasks
+  const std::vector<int> tasks = {0, 1, 2};
+  const Values v = run(n, obs, tasks);
+  CHECK(max_diff(v.mean.row(0), v.mean.row(1)) == 0.f);
+  CHECK(max_diff(v.mean.row(0), v.mean.row(2)) == 0.f);
+  CHECK(max_diff(v.controller.row(0), v.controller.row(1)) > 0.f);
+  CHECK(max_diff(v.termination.row(1), v.termination.row(2)) > 0.f);
+  // Row r uses head task[r], whatever the other rows are.
+  const std::vector<int> same = {1, 1, 1};
+  const Values s = run(n, obs, same);
+  CHECK(max_diff(s.controller.row(0), v.controller.row(1)) < 1e-5f);
+  CHECK(max_diff(s.termination.row(2), v.termination.row(1)) < 1e-5f);
+  const std::vector<int> out_of_range = {0, 3, 1};
+  CHECK_THROWS_AS(run(n, obs, out_of_range), std::invalid_argument);
+}
+
+TEST_CASE("parts are present as configured") {
+  OptionNetworkConfig c;
+  c.torso = {8};
+  c.num_options = 1;
+  Net flat(c, env_with_groups());
+  const Values f = run(flat, random_obs(6, 2, 7));
+  CHECK(f.controller.size() == 0);
+  CHECK(f.termination.size() == 0);
+  c.num_options = 3;
+  c.terminations = false;
+  Net mixture(c, env_with_groups());
+  const Values m = run(mixture, random_obs(6, 2, 7));
+  CHECK(m.controller.cols() == 3);
+  CHECK(m.termination.size() == 0);
+}
+
+TEST_CASE("network settings: defaults follow seed Table 3") {
+  const std::vector<SettingSpec> table = {policy_settings::kTorso,
+                                          policy_settings::kHead,
+                                          policy_settings::kActivation,
+                                          policy_settings::kLayerNormFirst,
+                                          policy_settings::kNumOptions,
+                                          policy_settings::kInitScale,
+                                          policy_settings::kMinScale,
+                                          policy_settings::kSpreadOptionMeans,
+                                          policy_settings::kMultiTaskHeads,
+                                          policy_settings::kOptionGroups,
+                                          policy_settings::kControllerGroups,
+                                          policy_settings::kTerminationGroups};
+  const Settings s =
+      resolve_settings(make_schema(table.data(), static_cast<std::uint32_t>(table.size())), "policy", {});
+  const OptionNetworkConfig c = policy_settings::network_config(s, true, true);
+  CHECK(c.torso == std::vector<int>{256, 256});
+  CHECK(c.head.empty());
+  CHECK(c.activation == Activation::Elu);
+  CHECK(c.layer_norm_first);
+  CHECK(c.num_options == 4);
+  CHECK(c.spread_option_means);
+  CHECK_FALSE(c.multi_task_heads);
+  const Settings t = resolve_settings(make_schema(table.data(), static_cast<std::uint32_t>(table.size())), "policy",
+                                      {"activation=\"relu\"", "head=[100]", "option_groups=[\"proprio\"]"});
+  const OptionNetworkConfig d = policy_settings::network_config(t, true, true);
+  CHECK(d.activation == Activation::Relu);
+  CHECK(d.head == std::vector<int>{100});
+  CHECK(d.option_groups == std::vector<std::string>{"proprio"});
+}
+
+}  // namespace ho2
