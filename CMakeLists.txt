@@ -25,6 +25,11 @@ include(Ho2Flags)
 include(Ho2Plugin)
 include(Ho2Testing)
 
+# Before any folder adds tests: plugin folders register theirs too.
+if(HO2_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(framework)
 
 # Every plugin folder is picked up: adding one needs no edit here.
@@ -42,6 +47,5 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/examples/CMakeLists.txt)
 endif()
 
 if(HO2_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

@@ -6,6 +6,9 @@
 #include "ho2/errors.hpp"
 #include "ho2/experiment_config.hpp"
 #include "ho2/plugin_loader.hpp"
+#include "ho2/inference_engine.hpp"
+#include "ho2/optimizer.hpp"
+#include "ho2/policy_head.hpp"
 #include "ho2/simulator.hpp"
 
 namespace ho2 {
@@ -15,10 +18,15 @@ ConformanceReport run_suite(const PluginLibrary& lib, const PluginInfo& info, co
   switch (info.kind) {
     case PluginKind::Simulator:
       return check_simulator([&] { return lib.create_simulator(info.name, settings); });
-    default:
-      throw Unavailable(std::string("no conformance suite for ") + kind_name(info.kind) +
-                        " plugins in this build (it requires the algorithm plugins' suites)");
+    case PluginKind::PolicyHead:
+      return check_policy_head([&](std::uint64_t seed) { return lib.create_policy(info.name, settings, policy_conformance_env(), seed); },
+                               policy_conformance_env());
+    case PluginKind::InferenceEngine:
+      return check_inference_engine([&] { return lib.create_inference(info.name, settings); });
+    case PluginKind::Optimizer:
+      return check_optimizer([&](const OptimizerContext& context) { return lib.create_optimizer(info.name, settings, context); });
   }
+  throw Unavailable(std::string("no conformance suite for plugin kind ") + kind_name(info.kind));
 }
 
 void print(const ConformanceReport& report) {

@@ -40,6 +40,17 @@ if(NOT HO2_PACKAGE_CONSUMER)
   ho2_require(doctest_FOUND "doctest (unit tests)" doctest-dev)
   find_package(mujoco 2.2 QUIET)
   ho2_require(mujoco_FOUND "MuJoCo 2.2.2" libmujoco-dev)
+  # Debian's libmujoco-dev lists /usr/include/libqhull_r/ (package libqhull-dev) in
+  # mujoco::mujoco's include path although no MuJoCo header includes it; a missing
+  # folder there stops the generate step, so folders that do not exist are dropped.
+  get_target_property(mujoco_include_dirs mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(mujoco_existing_include_dirs "")
+  foreach(dir ${mujoco_include_dirs})
+    if(EXISTS "${dir}")
+      list(APPEND mujoco_existing_include_dirs "${dir}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_include_dirs}")
   find_package(Bullet 3.24 QUIET)
   ho2_require(BULLET_FOUND "Bullet 3.24" libbullet-dev)
   find_package(PNG QUIET)

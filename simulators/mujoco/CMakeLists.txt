@@ -1,18 +1,6 @@
 # MuJoCo 2.2.2 tasks in one plugin; tasks/*.cpp and tests/test_*.cpp are picked up
 # by glob. The sources compile once into an object library that both the plugin
 # module and the test executables use.
-# Debian's libmujoco-dev lists /usr/include/libqhull_r/ (package libqhull-dev) in
-# mujoco::mujoco's include path although no MuJoCo header includes it; a missing
-# folder there stops the generate step, so folders that do not exist are dropped.
-get_target_property(mujoco_include_dirs mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-set(mujoco_existing_include_dirs "")
-foreach(dir ${mujoco_include_dirs})
-  if(EXISTS "${dir}")
-    list(APPEND mujoco_existing_include_dirs "${dir}")
-  endif()
-endforeach()
-set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_include_dirs}")
-
 file(GLOB mujoco_task_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cpp)
 add_library(mujoco_objects OBJECT
   model_cache.cpp

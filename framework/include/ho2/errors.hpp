@@ -82,6 +82,14 @@ class ConfigError : public Error {
   std::vector<ConfigDiagnostic> diagnostics_;
 };
 
+// ---- runs ----
+// A checkpoint that is truncated, corrupt, of another format version, or does not
+// fit the experiment it is loaded into. Nothing of it is used.
+class CheckpointError : public Error {
+ public:
+  using Error::Error;
+};
+
 // A feature whose machinery is not part of this build (the message says what it
 // requires). Exit code 1.
 class Unavailable : public Error {

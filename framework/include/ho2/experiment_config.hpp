@@ -55,6 +55,11 @@ struct ExperimentConfig {
 // Throws ConfigError (all problems of the file) or a PluginError.
 ExperimentConfig load_experiment(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
 
+// The same for a config held in memory (the one a checkpoint embeds); `source`
+// names it in diagnostics and anchors relative plugin paths.
+ExperimentConfig load_experiment_text(const std::string& toml, const std::filesystem::path& source,
+                                      const std::vector<std::string>& overrides = {});
+
 // Validates "key=value" strings against one schema (for `ho2 conformance --set`);
 // throws ConfigError.
 Settings resolve_settings(const SettingSchema& schema, const std::string& section,

@@ -256,15 +256,11 @@ void write_section(std::ostringstream& out, const std::string& section, const st
 
 }  // namespace
 
-ExperimentConfig load_experiment(const fs::path& file, const std::vector<std::string>& overrides) {
-  Diagnostics diag(file.string());
-  if (!fs::exists(file)) {
-    diag.add_unplaced("", "experiment file does not exist");
-    diag.raise();
-  }
-  toml::table root;
+namespace {
+
+toml::table parse_or_raise(const fs::path& file, const std::string* text) {
   try {
-    root = toml::parse_file(file.string());
+    return text ? toml::parse(*text, file.string()) : toml::parse_file(file.string());
   } catch (const toml::parse_error& e) {
     ConfigDiagnostic d;
     d.file = file.string();
@@ -273,6 +269,26 @@ ExperimentConfig load_experiment(const fs::path& file, const std::vector<std::st
     d.message = "TOML syntax error: " + std::string(e.description());
     throw ConfigError({d});
   }
+}
+
+ExperimentConfig load_parsed(toml::table root, const fs::path& file, const std::vector<std::string>& overrides);
+
+}  // namespace
+
+ExperimentConfig load_experiment(const fs::path& file, const std::vector<std::string>& overrides) {
+  if (!fs::exists(file)) throw ConfigError({{file.string(), 0, 0, "", "experiment file does not exist"}});
+  return load_parsed(parse_or_raise(file, nullptr), file, overrides);
+}
+
+ExperimentConfig load_experiment_text(const std::string& text, const fs::path& source,
+                                      const std::vector<std::string>& overrides) {
+  return load_parsed(parse_or_raise(source, &text), source, overrides);
+}
+
+namespace {
+
+ExperimentConfig load_parsed(toml::table root, const fs::path& file, const std::vector<std::string>& overrides) {
+  Diagnostics diag(file.string());
   apply_overrides(root, overrides, diag);
 
   ExperimentConfig config;
@@ -341,6 +357,8 @@ ExperimentConfig load_experiment(const fs::path& file, const std::vector<std::st
   diag.raise_if_any();
   return config;
 }
+
+}  // namespace
 
 Settings resolve_settings(const SettingSchema& schema, const std::string& section,
                           const std::vector<std::string>& assignments) {

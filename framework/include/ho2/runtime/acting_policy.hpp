@@ -1,0 +1,39 @@
+#pragma once
+// A policy as an actor runs it: one observation row in, an option and an action
+// out. Owns its own PolicyHead instance (refreshed from the learner's parameters)
+// and its own inference engine for the online option draw.
+#include <span>
+
+#include "ho2/ad/tape.hpp"
+#include "ho2/inference_engine.hpp"
+#include "ho2/plugin_ptr.hpp"
+#include "ho2/policy_head.hpp"
+#include "ho2/rng.hpp"
+
+namespace ho2 {
+
+class Experiment;
+class ParameterSet;
+
+class ActingPolicy {
+ public:
+  explicit ActingPolicy(const Experiment& experiment);
+
+  // Draws o_t given the state's previous option, then a_t ~ pi_L(. | s_t, o_t)
+  // (the option's mean when `use_mean`). Writes `action`, returns o_t.
+  int act(std::span<const float> observation, int task, OptionState& state, Rng& rng, bool use_mean,
+          std::span<float> action);
+
+  // Copies the learner's parameters.
+  void copy_parameters(const ParameterSet& source);
+  PolicyHead& policy() { return *policy_; }
+
+ private:
+  PluginPtr<PolicyHead> policy_;
+  PluginPtr<InferenceEngine> inference_;
+  Tape tape_;
+  Matrix observation_;
+  std::vector<float> controller_probs_, termination_probs_;
+};
+
+}  // namespace ho2

@@ -1,0 +1,70 @@
+#pragma once
+// One actor: a simulator instance, a policy copy and the episode being recorded.
+// Seeds derive from the experiment seed, the actor's index and its episode count,
+// so a run is reproducible whatever the thread timing (in sync mode, exactly).
+#include <cstdint>
+#include <vector>
+
+#include "ho2/plugin_ptr.hpp"
+#include "ho2/rng.hpp"
+#include "ho2/runtime/acting_policy.hpp"
+#include "ho2/runtime/replay.hpp"
+#include "ho2/simulator.hpp"
+
+namespace ho2 {
+
+class Experiment;
+
+// Counters an actor accumulates; the trainer drains them into metrics rows.
+struct ActorStats {
+  std::int64_t steps = 0;
+  std::int64_t episodes = 0;
+  std::int64_t option_changes = 0;  // steps whose option differs from the previous step's
+  std::int64_t blowups = 0;         // episodes cut by a physics blow-up
+  double return_sum = 0;            // of finished episodes, active task's reward
+  double success_sum = 0;
+};
+
+class Actor {
+ public:
+  Actor(const Experiment& experiment, int index, ReplayBuffer& replay);
+
+  // One environment step. At an episode boundary it first starts a new episode; a
+  // step that ends the episode sends it to the replay and leaves the actor at a
+  // boundary (so a trainer can drain all actors before a checkpoint).
+  void step();
+  // True between the end of an episode and the start of the next.
+  bool at_episode_boundary() const { return !in_episode_; }
+
+  ActingPolicy& policy() { return policy_; }
+  ActorStats take_stats();
+
+  // Checkpoint state: RNG and episode counter (episodes in progress are not saved:
+  // a resumed actor starts a fresh episode).
+  std::array<std::uint64_t, 4> rng_state() const { return rng_.state(); }
+  std::int64_t episode_count() const { return episode_count_; }
+  void restore(const std::array<std::uint64_t, 4>& rng_state, std::int64_t episode_count);
+
+ private:
+  void begin_episode();
+  void end_episode();
+
+  int index_;
+  int num_tasks_;
+  std::string task_schedule_;
+  ReplayBuffer& replay_;
+  PluginPtr<Simulator> sim_;
+  ActingPolicy policy_;
+  Rng rng_;
+  std::int64_t episode_count_ = 0;
+  bool in_episode_ = false;
+  Episode episode_;
+  OptionState option_state_;
+  std::vector<float> observation_, action_, rewards_;
+  double episode_return_ = 0;
+  bool episode_success_ = false;
+  int previous_option_ = -1;
+  ActorStats stats_;
+};
+
+}  // namespace ho2

@@ -1,0 +1,11 @@
+#pragma once
+// Writes a file so that readers see the old or the new content, never a part:
+// write to "<file>.tmp", flush and fsync, then rename over the file.
+#include <filesystem>
+#include <string_view>
+
+namespace ho2 {
+
+void write_file_atomically(const std::filesystem::path& file, std::string_view content);
+
+}  // namespace ho2

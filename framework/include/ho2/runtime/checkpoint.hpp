@@ -1,0 +1,47 @@
+#pragma once
+// Checkpoints: everything a resumed run needs, in one file written atomically.
+//
+// Layout: magic "HO2CKPT" + NUL, u32 format version, u64 payload size, payload,
+// u64 FNV-1a hash of the payload. The hash is checked before anything is parsed,
+// so a truncated or corrupt file is rejected whole (CheckpointError) and never
+// half-loaded.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ho2/runtime/evaluator.hpp"
+
+namespace ho2 {
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct CheckpointState {
+  std::string config_toml;  // the resolved experiment the run was started with
+  std::int64_t env_steps = 0;
+  std::int64_t learner_steps = 0;
+  std::int64_t episodes = 0;
+  std::int64_t learn_start = -1;  // env step at which learning began (-1: not yet)
+  std::int64_t blowups = 0;
+  double wall_s = 0;
+  std::array<std::uint64_t, 4> learner_rng{};
+  std::vector<std::array<std::uint64_t, 4>> actor_rngs;
+  std::vector<std::int64_t> actor_episodes;
+  std::string policy;         // parameter archive of the online policy
+  std::string target_policy;  // parameter archive of the target policy
+  std::string optimizer;  // Optimizer::save
+  std::string replay;     // ReplayBuffer::save, or empty
+  std::vector<EvalResult> evaluations;
+};
+
+void write_checkpoint(const std::filesystem::path& file, const CheckpointState& state);
+CheckpointState read_checkpoint(const std::filesystem::path& file);
+
+// "<run>/checkpoints/ckpt-<env_steps 12 digits>.ho2ckpt"
+std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std::int64_t env_steps);
+// The newest checkpoint of a run folder (or the file itself when given a file).
+std::optional<std::filesystem::path> latest_checkpoint(const std::filesystem::path& run_or_file);
+
+}  // namespace ho2

@@ -1,0 +1,80 @@
+#pragma once
+// Replay of trajectory segments (seed Table 3: capacity 2e6, sequence length 8).
+//
+// Episodes are appended whole, so an episode's steps are contiguous slots of a ring
+// buffer: slot t holds (s_t, a_t, r_t of every task, o_t, flags) and one closing
+// slot per episode holds only its last observation s_L. A segment of T steps
+// starting at any action slot reads slots i .. i+T; steps past the episode's end
+// are padding (valid = 0, discount 0), so segments never cross episodes.
+// Storage is compact float (observations, actions, rewards), int16 options and one
+// byte of flags per slot. Thread-safe: actors append while the learner samples.
+#include <cstdint>
+#include <iosfwd>
+#include <mutex>
+#include <vector>
+
+#include "ho2/env_spec.hpp"
+#include "ho2/optimizer.hpp"
+#include "ho2/rng.hpp"
+
+namespace ho2 {
+
+// One finished (or cut) episode as an actor records it.
+struct Episode {
+  int observation_size = 0;
+  int action_size = 0;
+  int num_tasks = 0;
+  std::vector<float> observations;  // (L + 1) x observation_size
+  std::vector<float> actions;       // L x action_size
+  std::vector<float> rewards;       // L x num_tasks
+  std::vector<int> options;         // L
+  bool terminated = false;          // the last step ended the MDP (no bootstrap)
+  int task = 0;
+
+  int length() const { return static_cast<int>(options.size()); }
+  void clear(int first_task);
+};
+
+class ReplayBuffer {
+ public:
+  ReplayBuffer(const EnvSpec& env, std::int64_t capacity_slots);
+
+  // Appends an episode, overwriting the oldest slots when full. Episodes longer than
+  // the capacity are rejected (std::invalid_argument).
+  void append(const Episode& episode);
+
+  // Fills `batch` with `batch_size` segments of `steps` steps drawn uniformly over
+  // the stored steps. Requires at least one stored step.
+  void sample(int steps, int batch_size, Rng& rng, SegmentBatch& batch) const;
+
+  std::int64_t transitions() const;  // action slots currently stored
+  std::int64_t capacity() const { return capacity_; }
+  std::int64_t bytes_per_slot() const;
+
+  // Whole-buffer persistence (checkpoints with the replay).
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+
+ private:
+  static constexpr std::uint8_t kAction = 1;      // slot holds an action (else closing slot)
+  static constexpr std::uint8_t kTerminal = 2;    // the MDP ended after this action
+  static constexpr std::uint8_t kValid = 4;       // slot written
+
+  std::int64_t wrap(std::int64_t i) const { return i % capacity_; }
+
+  int obs_size_, act_size_, num_tasks_;
+  std::int64_t capacity_;
+  std::vector<float> obs_, act_, rew_;
+  std::vector<std::int16_t> option_;
+  std::vector<std::uint8_t> flags_;
+  // Per slot: monotonic index of its episode's closing slot. Slots overwritten by
+  // newer episodes carry the newer episode's end, so a reader never crosses into
+  // another episode.
+  std::vector<std::int64_t> episode_end_;
+  std::vector<std::int32_t> task_;  // per slot: the task that generated it
+  std::int64_t head_ = 0;                  // next slot to write (monotonic; wrap() for storage)
+  std::int64_t action_slots_ = 0;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace ho2

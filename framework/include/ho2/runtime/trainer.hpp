@@ -1,0 +1,41 @@
+#pragma once
+// The training runtime: actors, learner, evaluation, metrics, plots, checkpoints.
+//
+// async mode (the seed's setting): N actor threads step their simulators with a
+// policy copy refreshed every `policy_refresh` steps; a learner thread keeps the
+// ratio of learner to environment steps; the main thread evaluates, logs and
+// checkpoints. sync mode: one thread interleaves the same work in a fixed order,
+// so a seed gives bit-identical metrics, and a resumed run equals an uninterrupted
+// one (checkpoints wait for every actor's episode to end, and carry the replay
+// when `checkpoint_replay` is on).
+#include <atomic>
+#include <filesystem>
+#include <optional>
+
+#include "ho2/experiment_config.hpp"
+#include "ho2/runtime/checkpoint.hpp"
+
+namespace ho2 {
+
+struct TrainSummary {
+  std::int64_t env_steps = 0;
+  std::int64_t learner_steps = 0;
+  double wall_s = 0;
+  bool interrupted = false;  // stopped by a signal or the time limit
+  std::optional<EvalResult> last_eval;
+  std::filesystem::path last_checkpoint;
+};
+
+// Runs (or, with `resume`, continues) the experiment in `run_dir`.
+TrainSummary train(const ExperimentConfig& config, const std::filesystem::path& run_dir,
+                   const std::optional<CheckpointState>& resume = std::nullopt);
+
+// Asks a running train() to stop at the next step and write a final checkpoint
+// (what SIGINT and SIGTERM do). Safe to call from a signal handler.
+void request_stop();
+
+// Evaluates a checkpoint with the experiment it embeds (`ho2 eval`).
+EvalResult evaluate_checkpoint(const CheckpointState& checkpoint, const std::filesystem::path& config_file,
+                               int episodes_per_task);
+
+}  // namespace ho2

@@ -1,0 +1,76 @@
+#include "ho2/runtime/actor.hpp"
+
+#include "ho2/runtime/experiment.hpp"
+
+namespace ho2 {
+
+Actor::Actor(const Experiment& experiment, int index, ReplayBuffer& replay)
+    : index_(index), num_tasks_(experiment.env().num_tasks()),
+      task_schedule_(experiment.config().runner.get_string("task_schedule")), replay_(replay),
+      sim_(experiment.make_simulator()), policy_(experiment), rng_(Rng(experiment.seed()).split(1000 + index)) {
+  const EnvSpec& env = experiment.env();
+  episode_.observation_size = env.observation_size;
+  episode_.action_size = env.action_size;
+  episode_.num_tasks = env.num_tasks();
+  observation_.resize(static_cast<std::size_t>(env.observation_size));
+  action_.resize(static_cast<std::size_t>(env.action_size));
+  rewards_.resize(static_cast<std::size_t>(env.num_tasks()));
+}
+
+void Actor::begin_episode() {
+  const int task = task_schedule_ == "round_robin"
+                       ? static_cast<int>((episode_count_ * 7919 + index_) % num_tasks_)
+                       : static_cast<int>(rng_.next() % static_cast<std::uint64_t>(num_tasks_));
+  const std::uint64_t seed = rng_.next();
+  ++episode_count_;
+  episode_.clear(task);
+  sim_->reset(seed, task, observation_);
+  episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
+  option_state_ = OptionState{};
+  previous_option_ = -1;
+  episode_return_ = 0;
+  episode_success_ = false;
+  in_episode_ = true;
+}
+
+void Actor::step() {
+  if (!in_episode_) begin_episode();
+  const int option = policy_.act(observation_, episode_.task, option_state_, rng_, false, action_);
+  const StepResult r = sim_->step(action_, observation_, rewards_);
+  episode_.actions.insert(episode_.actions.end(), action_.begin(), action_.end());
+  episode_.rewards.insert(episode_.rewards.end(), rewards_.begin(), rewards_.end());
+  episode_.options.push_back(option);
+  episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
+  ++stats_.steps;
+  if (previous_option_ >= 0 && option != previous_option_) ++stats_.option_changes;
+  previous_option_ = option;
+  episode_return_ += rewards_[static_cast<std::size_t>(episode_.task)];
+  episode_success_ = episode_success_ || r.success;
+  if (r.terminated || r.truncated) {
+    episode_.terminated = r.terminated;
+    if (r.blew_up) ++stats_.blowups;
+    end_episode();
+  }
+}
+
+void Actor::end_episode() {
+  replay_.append(episode_);
+  ++stats_.episodes;
+  stats_.return_sum += episode_return_;
+  stats_.success_sum += episode_success_ ? 1.0 : 0.0;
+  in_episode_ = false;
+}
+
+ActorStats Actor::take_stats() {
+  ActorStats out = stats_;
+  stats_ = ActorStats{};
+  return out;
+}
+
+void Actor::restore(const std::array<std::uint64_t, 4>& rng_state, std::int64_t episode_count) {
+  rng_.set_state(rng_state);
+  episode_count_ = episode_count;
+  in_episode_ = false;
+}
+
+}  // namespace ho2

@@ -1,0 +1,196 @@
+#include "ho2/runtime/replay.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "ho2/ad/serialization.hpp"
+
+namespace ho2 {
+
+void Episode::clear(int first_task) {
+  observations.clear();
+  actions.clear();
+  rewards.clear();
+  options.clear();
+  terminated = false;
+  task = first_task;
+}
+
+ReplayBuffer::ReplayBuffer(const EnvSpec& env, std::int64_t capacity_slots)
+    : obs_size_(env.observation_size), act_size_(env.action_size), num_tasks_(env.num_tasks()),
+      capacity_(capacity_slots) {
+  if (capacity_ < 2) throw std::invalid_argument("replay capacity must be at least 2 slots");
+  obs_.resize(static_cast<std::size_t>(capacity_ * obs_size_));
+  act_.resize(static_cast<std::size_t>(capacity_ * act_size_));
+  rew_.resize(static_cast<std::size_t>(capacity_ * num_tasks_));
+  option_.resize(static_cast<std::size_t>(capacity_));
+  flags_.resize(static_cast<std::size_t>(capacity_));
+  episode_end_.resize(static_cast<std::size_t>(capacity_));
+  task_.resize(static_cast<std::size_t>(capacity_));
+}
+
+std::int64_t ReplayBuffer::bytes_per_slot() const {
+  return static_cast<std::int64_t>(sizeof(float)) * (obs_size_ + act_size_ + num_tasks_) + sizeof(std::int16_t) +
+         sizeof(std::uint8_t) + sizeof(std::int64_t) + sizeof(std::int32_t);
+}
+
+void ReplayBuffer::append(const Episode& e) {
+  const int length = e.length();
+  if (length == 0) return;
+  if (length + 1 > capacity_) throw std::invalid_argument("episode longer than the replay capacity");
+  if (e.observation_size != obs_size_ || e.action_size != act_size_ || e.num_tasks != num_tasks_)
+    throw std::invalid_argument("episode shape does not match the replay");
+  std::lock_guard lock(mutex_);
+  const std::int64_t end = head_ + length;  // the closing slot
+  for (int t = 0; t <= length; ++t) {
+    const std::size_t s = static_cast<std::size_t>(wrap(head_ + t));
+    if (flags_[s] & kAction) --action_slots_;
+    std::memcpy(&obs_[s * obs_size_], &e.observations[static_cast<std::size_t>(t) * obs_size_], sizeof(float) * obs_size_);
+    std::uint8_t f = kValid;
+    if (t < length) {
+      f |= kAction;
+      if (t + 1 == length && e.terminated) f |= kTerminal;
+      std::memcpy(&act_[s * act_size_], &e.actions[static_cast<std::size_t>(t) * act_size_], sizeof(float) * act_size_);
+      std::memcpy(&rew_[s * num_tasks_], &e.rewards[static_cast<std::size_t>(t) * num_tasks_], sizeof(float) * num_tasks_);
+      option_[s] = static_cast<std::int16_t>(e.options[static_cast<std::size_t>(t)]);
+      ++action_slots_;
+    } else {
+      option_[s] = 0;
+    }
+    flags_[s] = f;
+    episode_end_[s] = end;
+    task_[s] = e.task;
+  }
+  head_ = end + 1;
+}
+
+std::int64_t ReplayBuffer::transitions() const {
+  std::lock_guard lock(mutex_);
+  return action_slots_;
+}
+
+void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) const {
+  std::lock_guard lock(mutex_);
+  if (action_slots_ == 0) throw std::logic_error("replay is empty");
+  const std::int64_t written = std::min(head_, capacity_);
+  // The monotonic index of storage slot s: the newest write that landed there.
+  auto monotonic = [&](std::int64_t s) {
+    const std::int64_t behind = ((head_ - 1 - s) % capacity_ + capacity_) % capacity_;  // head_ - 1: newest slot
+    return head_ - 1 - behind;
+  };
+  b.steps = steps;
+  b.batch = batch_size;
+  const int rows = steps * batch_size;
+  b.observations.resize((steps + 1) * batch_size, obs_size_);
+  b.actions.resize(rows, act_size_);
+  b.rewards.resize(rows, num_tasks_);
+  b.options.assign(static_cast<std::size_t>(rows), 0);
+  b.discounts.assign(static_cast<std::size_t>(rows), 0.f);
+  b.valid.assign(static_cast<std::size_t>(rows), 0.f);
+  b.tasks.assign(static_cast<std::size_t>(batch_size), 0);
+  for (int j = 0; j < batch_size; ++j) {
+    std::int64_t start = 0;
+    do {  // rejection: closing slots are about one in an episode's length
+      start = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(written));
+    } while (!(flags_[static_cast<std::size_t>(start)] & kAction));
+    const std::int64_t first = monotonic(start);
+    const std::int64_t end = episode_end_[static_cast<std::size_t>(start)];
+    b.tasks[static_cast<std::size_t>(j)] = task_[static_cast<std::size_t>(start)];
+    for (int t = 0; t <= steps; ++t) {
+      // Past the closing slot the last observation repeats (padding).
+      const std::size_t s = static_cast<std::size_t>(wrap(std::min(first + t, end)));
+      std::memcpy(b.observations.row(t * batch_size + j).data(), &obs_[s * obs_size_], sizeof(float) * obs_size_);
+      if (t == steps) break;
+      const int r = t * batch_size + j;
+      if (first + t < end) {
+        std::memcpy(b.actions.row(r).data(), &act_[s * act_size_], sizeof(float) * act_size_);
+        std::memcpy(b.rewards.row(r).data(), &rew_[s * num_tasks_], sizeof(float) * num_tasks_);
+        b.options[static_cast<std::size_t>(r)] = option_[s];
+        b.valid[static_cast<std::size_t>(r)] = 1.f;
+        b.discounts[static_cast<std::size_t>(r)] = (flags_[s] & kTerminal) ? 0.f : 1.f;
+      } else {
+        b.actions.row(r).setZero();
+        b.rewards.row(r).setZero();
+      }
+    }
+  }
+}
+
+namespace {
+constexpr char kReplayMagic[8] = {'H', 'O', '2', 'R', 'P', 'L', 'Y', '1'};
+
+template <class V>
+void write_vector(std::ostream& out, const V& v) {
+  out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(v[0])));
+}
+template <class V>
+void read_vector(std::istream& in, V& v) {
+  if (!in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(v[0]))))
+    throw SerializationError("replay data is truncated");
+}
+template <class T>
+void write_pod(std::ostream& out, T v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+T read_pod(std::istream& in) {
+  T v{};
+  if (!in.read(reinterpret_cast<char*>(&v), sizeof v)) throw SerializationError("replay header is truncated");
+  return v;
+}
+}  // namespace
+
+void ReplayBuffer::save(std::ostream& out) const {
+  std::lock_guard lock(mutex_);
+  out.write(kReplayMagic, sizeof kReplayMagic);
+  for (std::int64_t v : {std::int64_t{obs_size_}, std::int64_t{act_size_}, std::int64_t{num_tasks_}, capacity_, head_,
+                         action_slots_})
+    write_pod(out, v);
+  write_vector(out, obs_);
+  write_vector(out, act_);
+  write_vector(out, rew_);
+  write_vector(out, option_);
+  write_vector(out, flags_);
+  write_vector(out, episode_end_);
+  write_vector(out, task_);
+  if (!out) throw SerializationError("writing the replay failed");
+}
+
+void ReplayBuffer::load(std::istream& in) {
+  char magic[sizeof kReplayMagic];
+  if (!in.read(magic, sizeof magic) || std::memcmp(magic, kReplayMagic, sizeof magic) != 0)
+    throw SerializationError("not a replay archive");
+  const auto o = read_pod<std::int64_t>(in), a = read_pod<std::int64_t>(in), n = read_pod<std::int64_t>(in),
+             c = read_pod<std::int64_t>(in);
+  if (o != obs_size_ || a != act_size_ || n != num_tasks_ || c != capacity_)
+    throw SerializationError("replay archive has another shape or capacity than this experiment");
+  const auto head = read_pod<std::int64_t>(in), slots = read_pod<std::int64_t>(in);
+  // Read into fresh arrays so that a truncated archive leaves this buffer untouched.
+  auto obs = obs_, act = act_, rew = rew_;
+  auto option = option_;
+  auto flags = flags_;
+  auto episode_end = episode_end_;
+  auto task = task_;
+  read_vector(in, obs);
+  read_vector(in, act);
+  read_vector(in, rew);
+  read_vector(in, option);
+  read_vector(in, flags);
+  read_vector(in, episode_end);
+  read_vector(in, task);
+  std::lock_guard lock(mutex_);
+  obs_.swap(obs);
+  act_.swap(act);
+  rew_.swap(rew);
+  option_.swap(option);
+  flags_.swap(flags);
+  episode_end_.swap(episode_end);
+  task_.swap(task);
+  head_ = head;
+  action_slots_ = slots;
+}
+
+}  // namespace ho2

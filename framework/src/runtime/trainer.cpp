@@ -1,0 +1,458 @@
+#include "ho2/runtime/trainer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "ho2/ad/parameter_set.hpp"
+#include "ho2/ad/serialization.hpp"
+#include "ho2/conformance.hpp"
+#include "ho2/errors.hpp"
+#include "ho2/runtime/actor.hpp"
+#include "ho2/runtime/atomic_file.hpp"
+#include "ho2/runtime/experiment.hpp"
+#include "ho2/runtime/learning_curve_plot.hpp"
+#include "ho2/runtime/metrics_log.hpp"
+#include "ho2/runtime/replay.hpp"
+#include "ho2/threads.hpp"
+
+namespace ho2 {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+std::string save_params(const ParameterSet& p) {
+  std::ostringstream out;
+  save_parameters(p, out);
+  return out.str();
+}
+
+void load_params(ParameterSet& p, const std::string& blob, const char* what) {
+  std::istringstream in(blob);
+  try {
+    load_parameters(p, in);
+  } catch (const SerializationError& e) {
+    throw CheckpointError(std::string("the checkpoint's ") + what + " does not fit this experiment's policy: " + e.what());
+  }
+}
+
+using Clock = std::chrono::steady_clock;
+
+// Everything one run owns, in the order it is built.
+class Run {
+ public:
+  Run(const ExperimentConfig& config, const std::filesystem::path& dir, const std::optional<CheckpointState>& resume)
+      : experiment_(config), dir_(dir), runner_(experiment_.config().runner), env_(experiment_.env()),
+        replay_(env_, runner_.get_int("replay_capacity")), policy_(experiment_.make_policy()),
+        target_policy_(experiment_.make_policy()), published_(experiment_.make_policy()),
+        inference_(experiment_.make_inference()),
+        evaluator_(experiment_, static_cast<int>(runner_.get_int("eval_episodes")),
+                   runner_.get_string("eval_action") == "mean"),
+        learner_rng_(Rng(experiment_.seed()).split(0x1ea7)) {
+    set_num_threads(static_cast<int>(runner_.get_int("learner_threads")));
+    target_policy_->parameters().copy_from(policy_->parameters());
+    OptimizerContext ctx;
+    ctx.env = &env_;
+    ctx.policy = policy_.get();
+    ctx.target_policy = target_policy_.get();
+    ctx.inference = inference_.get();
+    ctx.seed = Rng(experiment_.seed()).split(0x0971).next();
+    optimizer_ = experiment_.make_optimizer(ctx);
+    const int actors = static_cast<int>(runner_.get_int("actors"));
+    for (int i = 0; i < actors; ++i) {
+      actors_.push_back(std::make_unique<Actor>(experiment_, i, replay_));
+      actor_mutexes_.push_back(std::make_unique<std::mutex>());
+    }
+    if (resume) restore(*resume);
+    publish();
+    for (auto& a : actors_) a->policy().copy_parameters(published_->parameters());
+    std::filesystem::create_directories(dir_ / "checkpoints");
+    write_file_atomically(dir_ / "config.toml", config.resolved_toml());
+    metrics_ = std::make_unique<MetricsLog>(dir_ / "metrics.csv", columns(), resume.has_value(),
+                                            static_cast<double>(env_steps_));
+  }
+
+  TrainSummary run() {
+    const std::int64_t budget = runner_.get_int("env_steps");
+    next_eval_ = next_multiple(env_steps_, runner_.get_int("eval_every"));
+    next_log_ = next_multiple(env_steps_, runner_.get_int("log_every"));
+    next_checkpoint_ = next_multiple(env_steps_, runner_.get_int("checkpoint_every"));
+    start_ = Clock::now();
+    wall_offset_ = wall_s_;
+    last_row_time_ = wall_s_;
+    last_row_env_ = env_steps_;
+    last_row_learner_ = learner_steps_;
+    if (runner_.get_string("mode") == "sync") run_sync(budget);
+    else run_async(budget);
+    TrainSummary summary;
+    summary.interrupted = g_stop.load() || time_up();
+    if (evaluations_.empty() || evaluations_.back().env_steps != env_steps_) evaluate();
+    log_row();
+    progress_.finish();
+    summary.last_checkpoint = checkpoint();
+    summary.env_steps = env_steps_;
+    summary.learner_steps = learner_steps_;
+    summary.wall_s = wall();
+    summary.last_eval = evaluations_.back();
+    return summary;
+  }
+
+ private:
+  static std::int64_t next_multiple(std::int64_t now, std::int64_t every) { return (now / every + 1) * every; }
+  double wall() const { return wall_offset_ + std::chrono::duration<double>(Clock::now() - start_).count(); }
+  bool time_up() const {
+    const double limit = runner_.get_float("time_limit_s");
+    return limit > 0 && wall() >= limit;
+  }
+  bool should_stop() const { return g_stop.load() || time_up(); }
+
+  std::vector<std::string> columns() const {
+    std::vector<std::string> c = {"env_steps",         "learner_steps",      "wall_s",           "env_steps_per_s",
+                                  "learner_steps_per_s", "episodes",         "train_return_mean", "train_success_mean",
+                                  "switch_rate",       "blowups",            "replay_transitions", "eval_return_mean",
+                                  "eval_success_mean"};
+    for (const auto& t : env_.task_names) {
+      c.push_back("eval_return_" + t);
+      c.push_back("eval_success_" + t);
+    }
+    for (const char* m : kOptimizerMetricNames) c.push_back(m);
+    return c;
+  }
+
+  // ---- learner ----
+  std::int64_t learner_steps_due() const {
+    if (learn_start_ < 0) return 0;
+    return static_cast<std::int64_t>(
+        std::floor(static_cast<double>(env_steps_ - learn_start_) * runner_.get_float("learner_steps_per_env_step")));
+  }
+  void maybe_start_learning() {
+    if (learn_start_ < 0 && replay_.transitions() >= runner_.get_int("min_replay")) learn_start_ = env_steps_;
+  }
+  void learner_step() {
+    replay_.sample(static_cast<int>(runner_.get_int("segment_length")), static_cast<int>(runner_.get_int("batch_size")),
+                   learner_rng_, batch_);
+    const Metrics m = optimizer_->step(batch_);
+    std::lock_guard lock(stats_mutex_);
+    for (const auto& [k, v] : m) {
+      metric_sums_[k] += v;
+    }
+    ++metric_count_;
+    ++learner_steps_;
+  }
+  void publish() {
+    std::lock_guard lock(publish_mutex_);
+    published_->parameters().copy_from(policy_->parameters());
+  }
+
+  // ---- actors ----
+  void refresh(Actor& actor, std::int64_t& since_refresh) {
+    if (++since_refresh < runner_.get_int("policy_refresh")) return;
+    since_refresh = 0;
+    std::lock_guard lock(publish_mutex_);
+    actor.policy().copy_parameters(published_->parameters());
+  }
+  void drain_actor_stats() {
+    for (std::size_t i = 0; i < actors_.size(); ++i) {
+      std::lock_guard lock(*actor_mutexes_[i]);
+      const ActorStats s = actors_[i]->take_stats();
+      row_stats_.steps += s.steps;
+      row_stats_.episodes += s.episodes;
+      row_stats_.option_changes += s.option_changes;
+      row_stats_.blowups += s.blowups;
+      row_stats_.return_sum += s.return_sum;
+      row_stats_.success_sum += s.success_sum;
+    }
+  }
+
+  // ---- periodic work ----
+  void periodic(bool sync) {
+    if (env_steps_ >= next_eval_) {
+      evaluate();
+      next_eval_ = next_multiple(env_steps_, runner_.get_int("eval_every"));
+    }
+    if (env_steps_ >= next_log_) {
+      log_row();
+      next_log_ = next_multiple(env_steps_, runner_.get_int("log_every"));
+    }
+    if (!sync && env_steps_ >= next_checkpoint_) {
+      checkpoint();
+      next_checkpoint_ = next_multiple(env_steps_, runner_.get_int("checkpoint_every"));
+    }
+  }
+  void evaluate() {
+    {
+      std::lock_guard lock(publish_mutex_);  // only the copy: the episodes run unlocked
+      evaluator_.set_parameters(published_->parameters());
+    }
+    evaluations_.push_back(evaluator_.run(env_steps_));
+    pending_eval_ = true;
+    write_learning_curves(dir_ / "learning_curves.svg", experiment_.config().experiment.get_string("name"),
+                          env_.task_names, evaluations_);
+  }
+  void log_row() {
+    drain_actor_stats();
+    std::map<std::string, double> row;
+    const double now = wall();
+    const double dt = std::max(1e-9, now - last_row_time_);
+    episodes_ += row_stats_.episodes;
+    blowups_ += row_stats_.blowups;
+    row["env_steps"] = static_cast<double>(env_steps_);
+    row["learner_steps"] = static_cast<double>(learner_steps_);
+    row["wall_s"] = now;
+    row["env_steps_per_s"] = static_cast<double>(env_steps_ - last_row_env_) / dt;
+    row["learner_steps_per_s"] = static_cast<double>(learner_steps_ - last_row_learner_) / dt;
+    row["episodes"] = static_cast<double>(episodes_);
+    if (row_stats_.episodes > 0) {
+      row["train_return_mean"] = row_stats_.return_sum / static_cast<double>(row_stats_.episodes);
+      row["train_success_mean"] = row_stats_.success_sum / static_cast<double>(row_stats_.episodes);
+    }
+    if (row_stats_.steps > 0)
+      row["switch_rate"] = static_cast<double>(row_stats_.option_changes) / static_cast<double>(row_stats_.steps);
+    row["blowups"] = static_cast<double>(blowups_);
+    row["replay_transitions"] = static_cast<double>(replay_.transitions());
+    if (pending_eval_) {
+      const EvalResult& e = evaluations_.back();
+      row["eval_return_mean"] = e.mean_return();
+      row["eval_success_mean"] = e.mean_success();
+      for (std::size_t k = 0; k < env_.task_names.size(); ++k) {
+        row["eval_return_" + env_.task_names[k]] = e.return_mean[k];
+        row["eval_success_" + env_.task_names[k]] = e.success_rate[k];
+      }
+      pending_eval_ = false;
+    }
+    {
+      std::lock_guard lock(stats_mutex_);
+      for (const auto& [k, v] : metric_sums_) row[k] = v / static_cast<double>(std::max<std::int64_t>(1, metric_count_));
+      metric_sums_.clear();
+      metric_count_ = 0;
+    }
+    metrics_->write(row);
+    show_progress(row);
+    row_stats_ = ActorStats{};
+    last_row_time_ = now;
+    last_row_env_ = env_steps_;
+    last_row_learner_ = learner_steps_;
+  }
+  void show_progress(const std::map<std::string, double>& row) {
+    const std::int64_t budget = runner_.get_int("env_steps");
+    const double rate = row.at("env_steps_per_s");
+    std::ostringstream line;
+    line.setf(std::ios::fixed);
+    line.precision(0);
+    line << "env " << env_steps_ << "/" << budget << " (" << 100.0 * static_cast<double>(env_steps_) / static_cast<double>(budget)
+         << "%) | learner " << learner_steps_ << " | " << rate << " env/s " << row.at("learner_steps_per_s")
+         << " learn/s";
+    line.precision(2);
+    if (!evaluations_.empty())
+      line << " | eval return " << evaluations_.back().mean_return() << " success " << evaluations_.back().mean_success();
+    line << " | ETA " << format_duration(rate > 0 ? static_cast<double>(budget - env_steps_) / rate : -1);
+    progress_.show(line.str());
+  }
+
+  std::filesystem::path checkpoint() {
+    CheckpointState s;
+    s.config_toml = experiment_.config().resolved_toml();
+    s.env_steps = env_steps_;
+    s.learner_steps = learner_steps_;
+    drain_actor_stats();
+    s.episodes = episodes_ + row_stats_.episodes;
+    s.blowups = blowups_ + row_stats_.blowups;
+    s.learn_start = learn_start_;
+    s.wall_s = wall();
+    s.learner_rng = learner_rng_.state();
+    {
+      std::lock_guard lock(learner_mutex_);  // a consistent learner: no step in flight
+      s.policy = save_params(policy_->parameters());
+      s.target_policy = save_params(target_policy_->parameters());
+      std::ostringstream opt;
+      optimizer_->save(opt);
+      s.optimizer = opt.str();
+    }
+    for (std::size_t i = 0; i < actors_.size(); ++i) {
+      std::lock_guard lock(*actor_mutexes_[i]);
+      s.actor_rngs.push_back(actors_[i]->rng_state());
+      s.actor_episodes.push_back(actors_[i]->episode_count());
+    }
+    if (runner_.get_bool("checkpoint_replay")) {
+      std::ostringstream rep;
+      replay_.save(rep);
+      s.replay = rep.str();
+    }
+    s.evaluations = evaluations_;
+    const auto file = checkpoint_path(dir_, env_steps_);
+    write_checkpoint(file, s);
+    return file;
+  }
+  void restore(const CheckpointState& s) {
+    env_steps_ = s.env_steps;
+    learner_steps_ = s.learner_steps;
+    episodes_ = s.episodes;
+    blowups_ = s.blowups;
+    learn_start_ = s.learn_start;
+    wall_s_ = s.wall_s;
+    learner_rng_.set_state(s.learner_rng);
+    load_params(policy_->parameters(), s.policy, "policy");
+    load_params(target_policy_->parameters(), s.target_policy, "target policy");
+    std::istringstream opt(s.optimizer);
+    try {
+      optimizer_->load(opt);
+    } catch (const std::exception& e) {
+      throw CheckpointError(std::string("the checkpoint's optimizer state does not fit this experiment: ") + e.what());
+    }
+    if (s.actor_rngs.size() != actors_.size())
+      throw CheckpointError("the checkpoint has " + std::to_string(s.actor_rngs.size()) + " actors, the experiment " +
+                            std::to_string(actors_.size()));
+    for (std::size_t i = 0; i < actors_.size(); ++i) actors_[i]->restore(s.actor_rngs[i], s.actor_episodes[i]);
+    if (!s.replay.empty()) {
+      std::istringstream rep(s.replay);
+      try {
+        replay_.load(rep);
+      } catch (const std::exception& e) {
+        throw CheckpointError(std::string("the checkpoint's replay does not fit this experiment: ") + e.what());
+      }
+    }
+    evaluations_ = s.evaluations;
+  }
+
+  // ---- the two modes ----
+  void run_sync(std::int64_t budget) {
+    std::vector<std::int64_t> since_refresh(actors_.size(), 0);
+    bool draining = false;  // a checkpoint is due: let every episode end first
+    while (env_steps_ < budget && !should_stop()) {
+      bool stepped = false;
+      for (std::size_t i = 0; i < actors_.size() && env_steps_ < budget; ++i) {
+        if (draining && actors_[i]->at_episode_boundary()) continue;
+        refresh(*actors_[i], since_refresh[i]);
+        actors_[i]->step();
+        ++env_steps_;
+        stepped = true;
+        maybe_start_learning();
+        while (learner_steps_ < learner_steps_due()) {
+          learner_step();
+          publish();
+        }
+        periodic(true);
+      }
+      if (!draining && env_steps_ >= next_checkpoint_) draining = true;
+      if (draining && (!stepped || all_at_boundary())) {
+        checkpoint();
+        next_checkpoint_ = next_multiple(env_steps_, runner_.get_int("checkpoint_every"));
+        draining = false;
+      }
+    }
+  }
+  bool all_at_boundary() const {
+    for (const auto& a : actors_)
+      if (!a->at_episode_boundary()) return false;
+    return true;
+  }
+
+  void run_async(std::int64_t budget) {
+    std::atomic<std::int64_t> steps{env_steps_};
+    std::atomic<bool> done{false};
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < actors_.size(); ++i) {
+      threads.emplace_back([&, i] {
+        std::int64_t since_refresh = 0;
+        while (!done.load(std::memory_order_relaxed)) {
+          if (steps.fetch_add(1) >= budget) break;
+          refresh(*actors_[i], since_refresh);
+          std::lock_guard lock(*actor_mutexes_[i]);
+          actors_[i]->step();
+        }
+      });
+    }
+    std::thread learner([&] {
+      while (!done.load(std::memory_order_relaxed)) {
+        bool stepped = false;
+        {
+          std::lock_guard lock(learner_mutex_);
+          if (learn_start_ >= 0) {
+            const std::int64_t due = static_cast<std::int64_t>(std::floor(
+                static_cast<double>(std::min(steps.load(), budget) - learn_start_) *
+                runner_.get_float("learner_steps_per_env_step")));
+            if (learner_steps_ < due) {
+              learner_step();
+              stepped = true;
+            }
+          }
+        }
+        if (stepped) publish();
+        else std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+    });
+    while (true) {
+      env_steps_ = std::min(steps.load(), budget);
+      if (learn_start_ < 0 && replay_.transitions() >= runner_.get_int("min_replay")) {
+        std::lock_guard lock(learner_mutex_);
+        learn_start_ = env_steps_;
+      }
+      periodic(false);
+      if (env_steps_ >= budget || should_stop()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    done = true;
+    for (auto& t : threads) t.join();
+    learner.join();
+    env_steps_ = std::min(steps.load(), budget);
+  }
+
+  Experiment experiment_;
+  std::filesystem::path dir_;
+  const Settings& runner_;
+  const EnvSpec& env_;
+  ReplayBuffer replay_;
+  PluginPtr<PolicyHead> policy_, target_policy_, published_;
+  PluginPtr<InferenceEngine> inference_;
+  PluginPtr<Optimizer> optimizer_;
+  std::vector<std::unique_ptr<Actor>> actors_;
+  std::vector<std::unique_ptr<std::mutex>> actor_mutexes_;  // one per actor: its step vs. stats and checkpoints
+  Evaluator evaluator_;
+  Rng learner_rng_;
+  SegmentBatch batch_;
+  std::unique_ptr<MetricsLog> metrics_;
+  ProgressLine progress_;
+  std::vector<EvalResult> evaluations_;
+  bool pending_eval_ = false;
+
+  std::int64_t env_steps_ = 0, episodes_ = 0, blowups_ = 0, learn_start_ = -1;
+  std::atomic<std::int64_t> learner_steps_{0};  // written by the learner thread, read by the main thread
+  std::int64_t next_eval_ = 0, next_log_ = 0, next_checkpoint_ = 0;
+  double wall_s_ = 0, wall_offset_ = 0, last_row_time_ = 0;
+  std::int64_t last_row_env_ = 0, last_row_learner_ = 0;
+  Clock::time_point start_;
+  ActorStats row_stats_;
+  std::map<std::string, double> metric_sums_;
+  std::int64_t metric_count_ = 0;
+  std::mutex learner_mutex_, publish_mutex_, stats_mutex_;
+};
+
+}  // namespace
+
+void request_stop() { g_stop.store(true); }
+
+TrainSummary train(const ExperimentConfig& config, const std::filesystem::path& run_dir,
+                   const std::optional<CheckpointState>& resume) {
+  g_stop.store(false);
+  Run run(config, run_dir, resume);
+  return run.run();
+}
+
+EvalResult evaluate_checkpoint(const CheckpointState& checkpoint, const std::filesystem::path& config_file,
+                               int episodes_per_task) {
+  const ExperimentConfig config = load_experiment_text(checkpoint.config_toml, config_file);
+  Experiment experiment(config);
+  auto policy = experiment.make_policy();
+  load_params(policy->parameters(), checkpoint.policy, "policy");
+  Evaluator evaluator(experiment, episodes_per_task, config.runner.get_string("eval_action") == "mean");
+  evaluator.set_parameters(policy->parameters());
+  return evaluator.run(checkpoint.env_steps);
+}
+
+}  // namespace ho2
