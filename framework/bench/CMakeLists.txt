@@ -9,21 +9,10 @@ add_executable(bench_simulators bench_simulators.cpp $<TARGET_OBJECTS:mujoco_obj
 target_link_libraries(bench_simulators PRIVATE ho2_framework mujoco_objects)
 target_compile_definitions(bench_simulators PRIVATE HO2_BENCH_PLUGIN_DIR="${HO2_PLUGIN_OUTPUT_DIR}")
 add_dependencies(bench_simulators mujoco)
-
-# Learner steps/s of MPO, RHPO and HO2 at the seed's gym sizes; compiles the
-# policy, forward-inference and mpo sources in (no plugin loading in the loop).
-set(bench_learner_sources
-  ${PROJECT_SOURCE_DIR}/policies/gaussian/gaussian_policy.cpp
-  ${PROJECT_SOURCE_DIR}/policies/mixture/mixture_policy.cpp
-  ${PROJECT_SOURCE_DIR}/policies/options/options_policy.cpp
-  ${PROJECT_SOURCE_DIR}/plugins/forward/forward_inference.cpp
-  ${PROJECT_SOURCE_DIR}/optimizers/mpo/mpo_optimizer.cpp
-  ${PROJECT_SOURCE_DIR}/optimizers/mpo/mpo_settings.cpp
-  ${PROJECT_SOURCE_DIR}/optimizers/mpo/option_critic.cpp
-  ${PROJECT_SOURCE_DIR}/optimizers/mpo/dual_variables.cpp
-  ${PROJECT_SOURCE_DIR}/optimizers/mpo/task_replication.cpp)
-add_executable(bench_learner bench_learner.cpp ${bench_learner_sources})
-target_link_libraries(bench_learner PRIVATE ho2_framework)
+# The Bullet rows' raw loop builds the bullet plugin's scene from its sources.
+include(${PROJECT_SOURCE_DIR}/simulators/bullet/bullet_scene.cmake)
+target_link_libraries(bench_simulators PRIVATE ho2_bullet_scene)
+add_dependencies(bench_simulators bullet)
 
 # Learner steps/s of MPO, RHPO and HO2 at the seed's gym sizes; compiles the
 # policy, forward-inference and mpo sources in (no plugin loading in the loop).

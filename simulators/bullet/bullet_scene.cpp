@@ -14,11 +14,8 @@ constexpr double kWallFriction = 0.5;
 
 std::unique_ptr<BulletBody> make_body(BulletBodyKind kind, btMultiBodyDynamicsWorld& world,
                                       const BulletSpawn& spawn) {
-  switch (kind) {
-    case BulletBodyKind::Ball: return std::make_unique<BulletBall>(world, spawn);
-    case BulletBodyKind::Ant: return std::make_unique<BulletAnt>(world, spawn);
-  }
-  return nullptr;
+  if (kind == BulletBodyKind::Ant) return std::make_unique<BulletAnt>(world, spawn);
+  return std::make_unique<BulletBall>(world, spawn);
 }
 
 }  // namespace
