@@ -5,8 +5,11 @@
 # name) as a shared module `libho2_<name>.so` with hidden visibility, linked to the
 # framework only. In the project's own build it lands in build/plugins/ and each
 # CONFORMANCE case ("key=value,key=value" setting overrides, or none for the
-# defaults) becomes a ctest `conformance.<name>[.<case>]` running `ho2 conformance`.
-# Out of tree (after find_package(ho2)) it builds into the caller's binary folder.
+# defaults) becomes a ctest `conformance.<name>[.<case>]` running `ho2 conformance`
+# (which runs the suite of every plugin the library registers); it installs (component
+# `plugins`) into <prefix>/lib/ho2/plugins. Out of tree (after find_package(ho2)) it
+# builds into the caller's binary folder and installs into the plugin folder of the
+# ho2 installation it was found in.
 include_guard(GLOBAL)
 
 function(ho2_add_plugin name)
@@ -29,7 +32,14 @@ function(ho2_add_plugin name)
 
   if(DEFINED HO2_PLUGIN_OUTPUT_DIR)
     set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HO2_PLUGIN_OUTPUT_DIR})
-    install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ho2/plugins)
+    # Installed into <prefix>/lib/ho2/plugins, two folders below libho2.so.
+    set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
+    install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ho2/plugins COMPONENT plugins)
+  elseif(DEFINED HO2_INSTALL_PLUGIN_DIR)
+    # Out of tree: `cmake --install` puts the plugin into the ho2 installation's
+    # plugin folder.
+    set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
+    install(TARGETS ${name} LIBRARY DESTINATION ${HO2_INSTALL_PLUGIN_DIR})
   endif()
 
   if(TARGET ho2_cli AND NOT ARG_NO_CONFORMANCE AND HO2_BUILD_TESTS)
