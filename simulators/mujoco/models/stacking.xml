@@ -12,9 +12,12 @@
 -->
 <mujoco model="stacking">
   <compiler angle="radian" autolimits="true"/>
-  <!-- 2 ms physics steps, 25 per 20 Hz control step. Elliptic friction cones with a
-       high impratio keep a squeezed cube from creeping out of the fingers. -->
-  <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="10"/>
+  <!-- 5 ms physics steps, 10 per 20 Hz control step. The implicit integrator keeps
+       the stiff velocity servos stable at this step (kv * timestep / mass is above
+       explicit Euler's limit of 2 for the gantry and the wrist);
+       elliptic friction cones with a high impratio keep a squeezed cube from
+       creeping out of the fingers. -->
+  <option timestep="0.005" integrator="implicit" cone="elliptic" impratio="10"/>
   <size nconmax="200" njmax="600"/>
 
   <default>

@@ -52,14 +52,15 @@ constexpr int kYellow = 1;
 constexpr double kCubeHalfEdge = 0.025;
 constexpr int kObjectsSize = kCubes * 7;  // position and quaternion per cube
 
-// 20 Hz control over 2 ms physics steps; episodes of up to 600 steps (B.2).
-constexpr int kFrameSkip = 25;
+// 20 Hz control over 5 ms physics steps; episodes of up to 600 steps (B.2).
+constexpr int kFrameSkip = 10;
 constexpr int kEpisodeSteps = 600;
 
-class Stacking final : public MujocoTask {
+class StackingTask final : public MujocoTask {
  public:
-  explicit Stacking(const Settings& settings)
-      : MujocoTask(settings, {.model_file = "stacking.xml", .frame_skip = kFrameSkip, .max_episode_steps = kEpisodeSteps}) {
+  explicit StackingTask(const Settings& settings)
+      : MujocoTask(settings,
+                   {.model_file = "stacking.xml", .frame_skip = kFrameSkip, .max_episode_steps = kEpisodeSteps}) {
     const mjModel& m = model();
     constexpr std::array<const char*, kGantryJoints> joints = {"gantry_x", "gantry_y", "gantry_z", "wrist"};
     for (int i = 0; i < kGantryJoints; ++i) {
@@ -71,7 +72,8 @@ class Stacking final : public MujocoTask {
     const int finger = require_id(m, mjOBJ_JOINT, "finger_left");
     finger_qpos_ = m.jnt_qposadr[finger];
     finger_dof_ = m.jnt_dofadr[finger];
-    finger_actuators_ = {require_id(m, mjOBJ_ACTUATOR, "finger_left"), require_id(m, mjOBJ_ACTUATOR, "finger_right")};
+    finger_actuators_ = {require_id(m, mjOBJ_ACTUATOR, "finger_left"),
+                         require_id(m, mjOBJ_ACTUATOR, "finger_right")};
     pad_geoms_ = {require_id(m, mjOBJ_GEOM, "pad_left"), require_id(m, mjOBJ_GEOM, "pad_right")};
     for (int c = 0; c < kCubes; ++c) {
       cube_bodies_[c] = require_id(m, mjOBJ_BODY, kCubeNames[c]);
@@ -244,6 +246,6 @@ class Stacking final : public MujocoTask {
 
 }  // namespace
 
-std::unique_ptr<Simulator> make_stacking(const Settings& settings) { return std::make_unique<Stacking>(settings); }
+std::unique_ptr<Simulator> make_stacking(const Settings& settings) { return std::make_unique<StackingTask>(settings); }
 
 }  // namespace ho2::mujoco

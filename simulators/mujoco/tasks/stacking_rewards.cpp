@@ -60,13 +60,13 @@ double stacking_stack_and_leave(const StackingScene& s) {
 }
 
 void stacking_rewards(const StackingScene& s, std::span<float, kNumStackingTasks> rewards) {
-  rewards[static_cast<int>(StackingTask::Reach)] = static_cast<float>(stacking_reach(s));
-  rewards[static_cast<int>(StackingTask::Grasp)] = static_cast<float>(stacking_grasp(s));
-  rewards[static_cast<int>(StackingTask::Lift)] = static_cast<float>(stacking_lift(s));
-  rewards[static_cast<int>(StackingTask::PlaceWide)] = static_cast<float>(stacking_place_wide(s));
-  rewards[static_cast<int>(StackingTask::PlaceNarrow)] = static_cast<float>(stacking_place_narrow(s));
-  rewards[static_cast<int>(StackingTask::Stack)] = static_cast<float>(stacking_stack(s));
-  rewards[static_cast<int>(StackingTask::StackAndLeave)] = static_cast<float>(stacking_stack_and_leave(s));
+  rewards[static_cast<std::size_t>(StackingRewardIndex::Reach)] = static_cast<float>(stacking_reach(s));
+  rewards[static_cast<std::size_t>(StackingRewardIndex::Grasp)] = static_cast<float>(stacking_grasp(s));
+  rewards[static_cast<std::size_t>(StackingRewardIndex::Lift)] = static_cast<float>(stacking_lift(s));
+  rewards[static_cast<std::size_t>(StackingRewardIndex::PlaceWide)] = static_cast<float>(stacking_place_wide(s));
+  rewards[static_cast<std::size_t>(StackingRewardIndex::PlaceNarrow)] = static_cast<float>(stacking_place_narrow(s));
+  rewards[static_cast<std::size_t>(StackingRewardIndex::Stack)] = static_cast<float>(stacking_stack(s));
+  rewards[static_cast<std::size_t>(StackingRewardIndex::StackAndLeave)] = static_cast<float>(stacking_stack_and_leave(s));
 }
 
 }  // namespace ho2::mujoco

@@ -31,7 +31,7 @@ struct StackingScene {
 };
 
 // The seven tasks, in the order of the reward vector.
-enum class StackingTask { Reach, Grasp, Lift, PlaceWide, PlaceNarrow, Stack, StackAndLeave };
+enum class StackingRewardIndex { Reach, Grasp, Lift, PlaceWide, PlaceNarrow, Stack, StackAndLeave };
 inline constexpr int kNumStackingTasks = 7;
 inline constexpr std::array<const char*, kNumStackingTasks> kStackingTaskNames = {
     "reach", "grasp", "lift", "place_wide", "place_narrow", "stack", "stack_and_leave"};
@@ -51,7 +51,7 @@ double stacking_stack(const StackingScene& s);
 // STACK_AND_LEAVE(G, Y) = stol(d_z(TCP, G) + 0.10, 0.03, 0.10) * STACK(G, Y).
 double stacking_stack_and_leave(const StackingScene& s);
 
-// Writes all seven rewards, in StackingTask order.
+// Writes all seven rewards, in StackingRewardIndex order.
 void stacking_rewards(const StackingScene& s, std::span<float, kNumStackingTasks> rewards);
 
 }  // namespace ho2::mujoco

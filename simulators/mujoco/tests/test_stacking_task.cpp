@@ -142,7 +142,8 @@ TEST_CASE("cubes start at random, non-overlapping, resting poses inside the bask
       CHECK(std::hypot(cube[3], cube[6]) == Approx(1.0).epsilon(1e-5));  // yaw only
     }
     for (int a = 0; a < 3; ++a)
-      for (int b = a + 1; b < 3; ++b) CHECK(std::hypot(xy[a][0] - xy[b][0], xy[a][1] - xy[b][1]) > 0.05 * std::sqrt(2.0));
+      for (int b = a + 1; b < 3; ++b)
+        CHECK(std::hypot(xy[a][0] - xy[b][0], xy[a][1] - xy[b][1]) > 0.05 * std::sqrt(2.0));
     if (seed == 0) first_layout.assign(e.obs.begin() + kObjects, e.obs.end());
     else CHECK(!std::equal(first_layout.begin(), first_layout.end(), e.obs.begin() + kObjects));
   }
