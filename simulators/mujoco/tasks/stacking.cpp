@@ -246,6 +246,8 @@ class StackingTask final : public MujocoTask {
 
 }  // namespace
 
-std::unique_ptr<Simulator> make_stacking(const Settings& settings) { return std::make_unique<StackingTask>(settings); }
+std::unique_ptr<Simulator> make_stacking(const Settings& settings) {
+  return std::make_unique<StackingTask>(settings);
+}
 
 }  // namespace ho2::mujoco

@@ -60,13 +60,14 @@ double stacking_stack_and_leave(const StackingScene& s) {
 }
 
 void stacking_rewards(const StackingScene& s, std::span<float, kNumStackingTasks> rewards) {
-  rewards[static_cast<std::size_t>(StackingRewardIndex::Reach)] = static_cast<float>(stacking_reach(s));
-  rewards[static_cast<std::size_t>(StackingRewardIndex::Grasp)] = static_cast<float>(stacking_grasp(s));
-  rewards[static_cast<std::size_t>(StackingRewardIndex::Lift)] = static_cast<float>(stacking_lift(s));
-  rewards[static_cast<std::size_t>(StackingRewardIndex::PlaceWide)] = static_cast<float>(stacking_place_wide(s));
-  rewards[static_cast<std::size_t>(StackingRewardIndex::PlaceNarrow)] = static_cast<float>(stacking_place_narrow(s));
-  rewards[static_cast<std::size_t>(StackingRewardIndex::Stack)] = static_cast<float>(stacking_stack(s));
-  rewards[static_cast<std::size_t>(StackingRewardIndex::StackAndLeave)] = static_cast<float>(stacking_stack_and_leave(s));
+  const auto at = [&](StackingRewardIndex i) -> float& { return rewards[static_cast<std::size_t>(i)]; };
+  at(StackingRewardIndex::Reach) = static_cast<float>(stacking_reach(s));
+  at(StackingRewardIndex::Grasp) = static_cast<float>(stacking_grasp(s));
+  at(StackingRewardIndex::Lift) = static_cast<float>(stacking_lift(s));
+  at(StackingRewardIndex::PlaceWide) = static_cast<float>(stacking_place_wide(s));
+  at(StackingRewardIndex::PlaceNarrow) = static_cast<float>(stacking_place_narrow(s));
+  at(StackingRewardIndex::Stack) = static_cast<float>(stacking_stack(s));
+  at(StackingRewardIndex::StackAndLeave) = static_cast<float>(stacking_stack_and_leave(s));
 }
 
 }  // namespace ho2::mujoco
