@@ -210,16 +210,15 @@ std::string check_spec_consistency(const SimulatorMaker& make, const EnvSpec& sp
   if (!(spec.control_dt > 0.0) || !std::isfinite(spec.control_dt)) fail("control_dt must be positive and finite");
 
   // The spec is fixed for the instance's lifetime: stepping must not change it.
-  auto sim = make_simulator(make);
-  const EnvSpec before = sim->spec();
+  // (Guarded buffers: a simulator that writes too far is reported by its own check.)
+  Runner run(make, spec);
+  const EnvSpec before = run.sim->spec();
   if (!same_spec(before, spec)) fail("two instances from the same settings report different specs");
-  std::vector<float> obs(static_cast<std::size_t>(spec.observation_size));
-  std::vector<float> rewards(static_cast<std::size_t>(spec.num_tasks()));
   std::vector<float> action(static_cast<std::size_t>(spec.action_size));
   for (int i = 0; i < spec.action_size; ++i) action[i] = 0.5f * (spec.action_low[i] + spec.action_high[i]);
-  sim->reset(1, 0, obs);
-  sim->step(action, obs, rewards);
-  if (!same_spec(sim->spec(), before)) fail("spec() changed after reset and step");
+  run.reset(1, 0);
+  run.step(action);
+  if (!same_spec(run.sim->spec(), before)) fail("spec() changed after reset and step");
   summary << "), action " << spec.action_size << ", " << spec.num_tasks() << " tasks, limit "
           << spec.max_episode_steps << " steps, dt " << spec.control_dt;
   return summary.str();
