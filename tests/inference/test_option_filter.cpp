@@ -121,6 +121,9 @@ TEST_CASE("mixtures (no terminations) under a switch limit") {
   // beta == 1 switches every step: T - 1 switches are needed and then suffice.
   CHECK((filter_posterior(s, false, true, 2) - filter_posterior(s, false, true, -1)).cwiseAbs().maxCoeff() < 1e-12);
   CHECK_THROWS_AS(filter_posterior(s, false, true, 1), std::invalid_argument);
+  // One option has nothing to switch to: any limit gives p(o = 0) = 1.
+  const RandomSegment flat = random_segment(401, 3, 2, 1);
+  CHECK(filter_posterior(flat, false, true, 0).isOnes());
 }
 
 TEST_CASE("option filter rejects inconsistent inputs") {

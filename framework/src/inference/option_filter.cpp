@@ -140,6 +140,8 @@ BasicVar<T> option_filter(BasicTape<T>& tape, const OptionFilterInput<T>& in) {
   if (in.log_likelihood && (in.log_likelihood->rows() != rows || in.log_likelihood->cols() != k))
     throw std::invalid_argument("option_filter: log-likelihood must be " + std::to_string(rows) + " x " +
                                 std::to_string(k));
+  // One option: p(o_t = 0 | h_t) = 1 whatever the switches (and no gradient).
+  if (k == 1) return tape.constant_expr(MatrixT<T>::Zero(rows, 1));
   const bool limited = in.max_switches >= 0;
   if (limited && !in.logits.termination && in.max_switches < in.steps - 1)
     throw std::invalid_argument("option_filter: a mixture switches every step; " + std::to_string(in.max_switches) +

@@ -31,9 +31,9 @@ struct OptionFilterInput {
 
 // log alpha_t(o): T*B x K, every row normalised (logsumexp == 0). Gradients reach
 // the controller and termination logits and the log-likelihoods of steps 0..T-2.
-// Throws std::invalid_argument on inconsistent shapes, and when a mixture (beta == 1:
-// a switch every step) is limited to fewer than T - 1 switches, which leaves no
-// possible option sequence.
+// K == 1 gives a constant zero column. Throws std::invalid_argument on inconsistent
+// shapes, and when a mixture (K > 1, beta == 1: a switch every step) is limited to
+// fewer than T - 1 switches, which leaves no possible option sequence.
 template <class T>
 BasicVar<T> option_filter(BasicTape<T>& tape, const OptionFilterInput<T>& input);
 
