@@ -1,4 +1,5 @@
 // `ho2`: the command-line front end of the framework.
+#include <cstdlib>
 #include <iostream>
 
 #include "commands.hpp"
@@ -6,6 +7,9 @@
 #include "ho2/version.hpp"
 
 int main(int argc, char** argv) {
+  // Actor threads share the cores with the learner's OpenMP team: idle OpenMP
+  // threads must sleep rather than spin, or they starve the actors.
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
   CLI::App app{"ho2 " HO2_VERSION_STRING ": hierarchical off-policy option learning (HO2, RHPO, MPO)"};
   app.set_version_flag("--version", HO2_VERSION_STRING);
   app.require_subcommand(1);

@@ -92,6 +92,16 @@ void write_checkpoint(const std::filesystem::path& file, const CheckpointState& 
       w.pod(e.success_rate[k]);
     }
   }
+  for (std::int64_t v : {s.row_stats.steps, s.row_stats.episodes, s.row_stats.option_changes, s.row_stats.blowups}) w.pod(v);
+  w.pod(s.row_stats.return_sum);
+  w.pod(s.row_stats.success_sum);
+  w.pod(static_cast<std::uint64_t>(s.metric_sums.size()));
+  for (const auto& [k, v] : s.metric_sums) {
+    w.bytes(k);
+    w.pod(v);
+  }
+  w.pod(s.metric_count);
+  w.pod(static_cast<std::uint8_t>(s.pending_eval));
   Writer file_data;
   file_data.str().append(kMagic, sizeof kMagic);
   file_data.pod(kCheckpointVersion);
@@ -158,6 +168,19 @@ CheckpointState read_checkpoint(const std::filesystem::path& path) {
     }
     s.evaluations.push_back(std::move(e));
   }
+  s.row_stats.steps = r.pod<std::int64_t>();
+  s.row_stats.episodes = r.pod<std::int64_t>();
+  s.row_stats.option_changes = r.pod<std::int64_t>();
+  s.row_stats.blowups = r.pod<std::int64_t>();
+  s.row_stats.return_sum = r.pod<double>();
+  s.row_stats.success_sum = r.pod<double>();
+  const auto sums = r.pod<std::uint64_t>();
+  for (std::uint64_t i = 0; i < sums; ++i) {
+    std::string k = r.bytes();
+    s.metric_sums.emplace_back(std::move(k), r.pod<double>());
+  }
+  s.metric_count = r.pod<std::int64_t>();
+  s.pending_eval = r.pod<std::uint8_t>() != 0;
   if (!r.done()) throw CheckpointError(name + ": checkpoint has trailing data");
   return s;
 }

@@ -261,8 +261,10 @@ class Run {
     s.env_steps = env_steps_;
     s.learner_steps = learner_steps_;
     drain_actor_stats();
-    s.episodes = episodes_ + row_stats_.episodes;
-    s.blowups = blowups_ + row_stats_.blowups;
+    s.episodes = episodes_;
+    s.blowups = blowups_;
+    s.row_stats = row_stats_;
+    s.pending_eval = pending_eval_;
     s.learn_start = learn_start_;
     s.wall_s = wall();
     s.learner_rng = learner_rng_.state();
@@ -273,6 +275,11 @@ class Run {
       std::ostringstream opt;
       optimizer_->save(opt);
       s.optimizer = opt.str();
+    }
+    {
+      std::lock_guard lock(stats_mutex_);
+      s.metric_sums.assign(metric_sums_.begin(), metric_sums_.end());
+      s.metric_count = metric_count_;
     }
     for (std::size_t i = 0; i < actors_.size(); ++i) {
       std::lock_guard lock(*actor_mutexes_[i]);
@@ -318,6 +325,10 @@ class Run {
       }
     }
     evaluations_ = s.evaluations;
+    row_stats_ = s.row_stats;
+    metric_sums_ = std::map<std::string, double>(s.metric_sums.begin(), s.metric_sums.end());
+    metric_count_ = s.metric_count;
+    pending_eval_ = s.pending_eval;
   }
 
   // ---- the two modes ----
@@ -344,6 +355,11 @@ class Run {
         checkpoint();
         next_checkpoint_ = next_multiple(env_steps_, runner_.get_int("checkpoint_every"));
         draining = false;
+        // A resumed run starts its actors from the published policy; so does this one.
+        for (std::size_t i = 0; i < actors_.size(); ++i) {
+          actors_[i]->policy().copy_parameters(published_->parameters());
+          since_refresh[i] = 0;
+        }
       }
     }
   }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ho2/runtime/actor.hpp"
 #include "ho2/runtime/evaluator.hpp"
 
 namespace ho2 {
@@ -34,6 +35,11 @@ struct CheckpointState {
   std::string optimizer;  // Optimizer::save
   std::string replay;     // ReplayBuffer::save, or empty
   std::vector<EvalResult> evaluations;
+  // The metrics row in progress, so a resumed run writes the same rows.
+  ActorStats row_stats;
+  std::vector<std::pair<std::string, double>> metric_sums;
+  std::int64_t metric_count = 0;
+  bool pending_eval = false;
 };
 
 void write_checkpoint(const std::filesystem::path& file, const CheckpointState& state);
