@@ -4,15 +4,22 @@
 // action 3), and on single transitions (T = 1, the flat MPO setting), at 1 and 2
 // kernel threads. Prints `key value` lines:
 //   <algo>_<shape>_steps_per_s_t<threads>, <algo>_<shape>_gflops_t<threads>
-// with algo in {mpo, rhpo, ho2} and shape in {seq8, flat}. GFLOP/s counts the dense
+// with algo in {mpo, rhpo, ho2} and shape in {seq8, flat}, and
+//   <algo>_<shape>_cpu_ms_per_step_t<threads>
+// the process CPU time per step (all threads together), which stays meaningful on
+// a machine shared with other jobs, where wall-clock rates drop. GFLOP/s counts the dense
 // products of the step (2 flops per weight and row forward, twice that backward):
 // target policy over T+1 steps, online policy forward + backward, target critic on
 // the N samples of every state, critic forward + backward.
+//
+// An optional argument runs only the configurations whose "<algo>_<shape>_t<threads>"
+// contains it (e.g. `bench_learner mpo_flat`).
 //
 // The policy, inference and optimizer sources are compiled in (policies/gaussian,
 // mixture, options; plugins/forward; optimizers/mpo), so the numbers measure the
 // code without plugin-loading overhead.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -35,6 +42,12 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 constexpr int kBatch = 256;
 constexpr int kObservation = 11;
@@ -99,6 +112,7 @@ double critic_weights(int K) { return (kObservation + kAction + K) * 256.0 + 256
 struct Result {
   double steps_per_s = 0;
   double gflops = 0;
+  double cpu_ms_per_step = 0;
 };
 
 Result measure(const std::string& algo, int T, int threads) {
@@ -117,8 +131,10 @@ Result measure(const std::string& algo, int T, int threads) {
   for (int i = 0; i < 2; ++i) optimizer.step(batch);  // warm-up: tapes and buffers reach their size
   const int steps = T == 1 ? 20 : 5;
   const auto start = Clock::now();
+  const double cpu_start = process_cpu_seconds();
   for (int i = 0; i < steps; ++i) optimizer.step(batch);
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double cpu_seconds = process_cpu_seconds() - cpu_start;
 
   const double R = static_cast<double>(T) * kBatch, R1 = R + kBatch;
   const double pw = weight_count(policy->parameters()), qw = critic_weights(K);
@@ -126,19 +142,24 @@ Result measure(const std::string& algo, int T, int threads) {
   Result r;
   r.steps_per_s = steps / seconds;
   r.gflops = flops * r.steps_per_s * 1e-9;
+  r.cpu_ms_per_step = 1e3 * cpu_seconds / steps;
   return r;
 }
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const std::string filter = argc > 1 ? argv[1] : "";
   for (const char* algo : {"mpo", "rhpo", "ho2"}) {
     for (int T : {8, 1}) {
       const std::string shape = T == 8 ? "seq8" : "flat";
       for (int threads : {1, 2}) {
+        const std::string name = std::string(algo) + "_" + shape + "_t" + std::to_string(threads);
+        if (name.find(filter) == std::string::npos) continue;
         const Result r = measure(algo, T, threads);
         std::printf("%s_%s_steps_per_s_t%d %.3f\n", algo, shape.c_str(), threads, r.steps_per_s);
         std::printf("%s_%s_gflops_t%d %.3f\n", algo, shape.c_str(), threads, r.gflops);
+        std::printf("%s_%s_cpu_ms_per_step_t%d %.3f\n", algo, shape.c_str(), threads, r.cpu_ms_per_step);
         std::fflush(stdout);
       }
     }

@@ -110,6 +110,7 @@ MpoOptimizer::MpoOptimizer(const Settings& settings, const OptimizerContext& con
   critic_adam_ = std::make_unique<Adam>(critic_params_, AdamOptions{config_.critic_learning_rate});
   dual_adam_ = std::make_unique<Adam>(duals_, AdamOptions{config_.dual_learning_rate});
   target_tape_.set_requires_grad(false);
+  sample_tape_.set_requires_grad(false);
   temperature_grad_.assign(static_cast<std::size_t>(num_tasks_), 0.0);
   penalty_grad_.assign(static_cast<std::size_t>(num_tasks_), 0.0);
 }
@@ -186,7 +187,6 @@ void MpoOptimizer::sample_target(const Matrix& mean, const Matrix& stddev, const
   const int N = config_.action_samples, K = num_options_;
   const int A = context_.env->action_size;
   const auto S = static_cast<std::size_t>(N) * R1;
-  sample_state_.resize(S);
   sample_option_.resize(S);
   sample_task_.resize(S);
   sample_action_.resize(static_cast<Eigen::Index>(S), A);
@@ -196,7 +196,6 @@ void MpoOptimizer::sample_target(const Matrix& mean, const Matrix& stddev, const
     for (int j = 0; j < N; ++j) {
       const std::size_t s = static_cast<std::size_t>(j) * R1 + r;
       const int o = K == 1 ? 0 : rng_.categorical(std::span<const double>(option_probs_));
-      sample_state_[s] = r;
       sample_option_[s] = o;
       sample_task_[s] = rows_.task[static_cast<std::size_t>(r)];
       for (int a = 0; a < A; ++a)
@@ -207,21 +206,31 @@ void MpoOptimizer::sample_target(const Matrix& mean, const Matrix& stddev, const
 }
 
 // Q_target of every sample; the per-state mean is the bootstrap value E_pi Q_target.
+// The samples are evaluated one draw j at a time: samples j * R1 .. (j + 1) * R1 - 1
+// belong to states 0 .. R1 - 1 in order, so each block reads the observations as
+// they are (no gather), and its R1-row activations stay in cache instead of
+// streaming N * R1-row matrices through memory. Every block has the same shape, so
+// the tape's buffers are reused without reallocation.
 void MpoOptimizer::evaluate_target_critic() {
   const int R1 = static_cast<int>(rows_.observations.rows());
   const int N = config_.action_samples;
-  const Var obs = target_tape_.constant(rows_.observations);
-  const Var q = (*target_critic_)(gather_rows(obs, std::span<const int>(sample_state_)),
-                                  target_tape_.constant(sample_action_), sample_option_, sample_task_);
-  const Matrix& qv = target_tape_.value(q);
   sample_q_.resize(R1, N);
-  for (int j = 0; j < N; ++j) sample_q_.col(j) = qv.middleRows(static_cast<Eigen::Index>(j) * R1, R1).col(0);
+  for (int j = 0; j < N; ++j) {
+    sample_tape_.clear();
+    const auto first = static_cast<std::size_t>(j) * R1;
+    const Var q = (*target_critic_)(sample_tape_.constant(rows_.observations),
+                                    sample_tape_.constant_expr(sample_action_.middleRows(static_cast<Eigen::Index>(first), R1)),
+                                    std::span<const int>(sample_option_).subspan(first, static_cast<std::size_t>(R1)),
+                                    std::span<const int>(sample_task_).subspan(first, static_cast<std::size_t>(R1)));
+    sample_q_.col(j) = sample_tape_.value(q).col(0);
+  }
   state_value_.resize(static_cast<std::size_t>(R1));
   for (int r = 0; r < R1; ++r) state_value_[static_cast<std::size_t>(r)] = sample_q_.row(r).mean();
 
   if (config_.critic_target != mpo::CriticTarget::Retrace) return;
   const int R = rows_.steps * rows_.batch;
-  const Var taken = (*target_critic_)(slice_rows(obs, 0, R), target_tape_.constant(rows_.actions), rows_.options,
+  const Var taken = (*target_critic_)(target_tape_.constant_expr(rows_.observations.topRows(R)),
+                                      target_tape_.constant(rows_.actions), rows_.options,
                                       std::span<const int>(rows_.task).first(static_cast<std::size_t>(R)));
   const Matrix& tv = target_tape_.value(taken);
   q_taken_.assign(tv.data(), tv.data() + R);

@@ -73,7 +73,8 @@ class MpoOptimizer final : public Optimizer {
 
   // Tapes and buffers reused by every step (clear() keeps their memory). R = T*B
   // transition rows, R1 = (T+1)*B observation rows, N samples per state.
-  Tape target_tape_;  // no-grad: target policy, target posterior, target critic
+  Tape target_tape_;  // no-grad: target policy, target posterior (kept for the step)
+  Tape sample_tape_;  // no-grad: target critic on one block of E-step samples
   Tape critic_tape_;
   Tape policy_tape_;
   mpo::LearnerRows rows_;
@@ -83,7 +84,6 @@ class MpoOptimizer final : public Optimizer {
   Matrix target_mean_, target_stddev_, target_log_alpha_;  // first R rows of the target pass
   std::optional<Matrix> target_termination_logits_;
   std::vector<double> option_probs_;  // K scratch
-  std::vector<int> sample_state_;     // N*R1: state row r of sample s = j*R1 + r
   std::vector<int> sample_option_;    // N*R1
   std::vector<int> sample_task_;      // N*R1
   Matrix sample_action_;              // N*R1 x A
