@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libboost-filesystem-dev
-          libtomlplusplus-dev libcli11-dev doctest-dev libmujoco-dev libbullet-dev libpng-dev)
+          libtomlplusplus-dev libcli11-dev doctest-dev libmujoco-dev libbullet-dev)
 BUILD_DIR=${HO2_BUILD_DIR:-build}
 JOBS=${HO2_JOBS:-$(nproc)}
 
@@ -46,6 +46,7 @@ case "$cmd" in
   test)
     build
     cd "$BUILD_DIR"
+    export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}  # two cores: idle OpenMP threads must not spin
     exec ctest --output-on-failure -j "$JOBS" "$@"
     ;;
   build)

@@ -38,6 +38,7 @@ Episode make_episode(int id, int length, bool terminated) {
     e.actions.push_back(static_cast<float>(id * 1000 + t));
     e.rewards.insert(e.rewards.end(), {static_cast<float>(t), 10.f * t, 100.f * t});
     e.options.push_back(t % 4);
+    e.log_probs.push_back(-0.5f * t);
   }
   e.terminated = terminated;
   return e;
@@ -65,6 +66,7 @@ void check_batch(const SegmentBatch& b, const std::map<int, int>& lengths, const
         CHECK(b.rewards(row, 1) == 10.f * (t0 + t));
         CHECK(b.rewards(row, 2) == 100.f * (t0 + t));
         CHECK(b.options[r] == (t0 + t) % 4);
+        CHECK(b.behaviour_log_probs[r] == -0.5f * (t0 + t));
         const bool last = t0 + t + 1 == length;
         CHECK(b.discounts[r] == (last && terminated.at(id) ? 0.f : 1.f));
       } else {
@@ -158,6 +160,6 @@ TEST_CASE("save and load round-trip; a truncated archive is rejected and changes
 
 TEST_CASE("bytes per transition are compact") {
   ReplayBuffer replay(small_env(), 10);
-  // 2 obs + 1 action + 3 rewards floats, option, flags, episode end, task.
-  CHECK(replay.bytes_per_slot() == 6 * 4 + 2 + 1 + 8 + 4);
+  // 2 obs + 1 action + 3 rewards + 1 log-prob floats, option, flags, episode end, task.
+  CHECK(replay.bytes_per_slot() == 7 * 4 + 2 + 1 + 8 + 4);
 }

@@ -15,8 +15,8 @@ ActingPolicy::ActingPolicy(const Experiment& experiment)
 
 void ActingPolicy::copy_parameters(const ParameterSet& source) { policy_->parameters().copy_from(source); }
 
-int ActingPolicy::act(std::span<const float> observation, int task, OptionState& state, Rng& rng, bool use_mean,
-                      std::span<float> action) {
+ActingPolicy::Choice ActingPolicy::act(std::span<const float> observation, int task, OptionState& state, Rng& rng,
+                                       bool use_mean, std::span<float> action) {
   std::copy(observation.begin(), observation.end(), observation_.data());
   tape_.clear();
   const int tasks[1] = {task};
@@ -39,12 +39,15 @@ int ActingPolicy::act(std::span<const float> observation, int task, OptionState&
   const Matrix& mean = tape_.value(out.mean);
   const Matrix& stddev = tape_.value(out.stddev);
   const int a = out.action_size;
+  constexpr double kHalfLog2Pi = 0.91893853320467274178;
+  double log_prob = 0;
   for (int i = 0; i < a; ++i) {
-    const float m = mean(0, option * a + i);
-    action[static_cast<std::size_t>(i)] =
-        use_mean ? m : m + stddev(0, option * a + i) * static_cast<float>(rng.normal());
+    const float m = mean(0, option * a + i), s = stddev(0, option * a + i);
+    const double z = use_mean ? 0.0 : rng.normal();
+    action[static_cast<std::size_t>(i)] = m + s * static_cast<float>(z);
+    log_prob -= 0.5 * z * z + std::log(static_cast<double>(s)) + kHalfLog2Pi;
   }
-  return option;
+  return {option, static_cast<float>(log_prob)};
 }
 
 }  // namespace ho2

@@ -35,11 +35,13 @@ void Actor::begin_episode() {
 
 void Actor::step() {
   if (!in_episode_) begin_episode();
-  const int option = policy_.act(observation_, episode_.task, option_state_, rng_, false, action_);
+  const ActingPolicy::Choice choice = policy_.act(observation_, episode_.task, option_state_, rng_, false, action_);
+  const int option = choice.option;
   const StepResult r = sim_->step(action_, observation_, rewards_);
   episode_.actions.insert(episode_.actions.end(), action_.begin(), action_.end());
   episode_.rewards.insert(episode_.rewards.end(), rewards_.begin(), rewards_.end());
   episode_.options.push_back(option);
+  episode_.log_probs.push_back(choice.log_prob);
   episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
   ++stats_.steps;
   if (previous_option_ >= 0 && option != previous_option_) ++stats_.option_changes;

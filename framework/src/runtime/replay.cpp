@@ -15,6 +15,7 @@ void Episode::clear(int first_task) {
   actions.clear();
   rewards.clear();
   options.clear();
+  log_probs.clear();
   terminated = false;
   task = first_task;
 }
@@ -27,13 +28,14 @@ ReplayBuffer::ReplayBuffer(const EnvSpec& env, std::int64_t capacity_slots)
   act_.resize(static_cast<std::size_t>(capacity_ * act_size_));
   rew_.resize(static_cast<std::size_t>(capacity_ * num_tasks_));
   option_.resize(static_cast<std::size_t>(capacity_));
+  log_prob_.resize(static_cast<std::size_t>(capacity_));
   flags_.resize(static_cast<std::size_t>(capacity_));
   episode_end_.resize(static_cast<std::size_t>(capacity_));
   task_.resize(static_cast<std::size_t>(capacity_));
 }
 
 std::int64_t ReplayBuffer::bytes_per_slot() const {
-  return static_cast<std::int64_t>(sizeof(float)) * (obs_size_ + act_size_ + num_tasks_) + sizeof(std::int16_t) +
+  return static_cast<std::int64_t>(sizeof(float)) * (obs_size_ + act_size_ + num_tasks_ + 1) + sizeof(std::int16_t) +
          sizeof(std::uint8_t) + sizeof(std::int64_t) + sizeof(std::int32_t);
 }
 
@@ -56,6 +58,7 @@ void ReplayBuffer::append(const Episode& e) {
       std::memcpy(&act_[s * act_size_], &e.actions[static_cast<std::size_t>(t) * act_size_], sizeof(float) * act_size_);
       std::memcpy(&rew_[s * num_tasks_], &e.rewards[static_cast<std::size_t>(t) * num_tasks_], sizeof(float) * num_tasks_);
       option_[s] = static_cast<std::int16_t>(e.options[static_cast<std::size_t>(t)]);
+      log_prob_[s] = e.log_probs.empty() ? 0.f : e.log_probs[static_cast<std::size_t>(t)];
       ++action_slots_;
     } else {
       option_[s] = 0;
@@ -88,6 +91,7 @@ void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) 
   b.actions.resize(rows, act_size_);
   b.rewards.resize(rows, num_tasks_);
   b.options.assign(static_cast<std::size_t>(rows), 0);
+  b.behaviour_log_probs.assign(static_cast<std::size_t>(rows), 0.f);
   b.discounts.assign(static_cast<std::size_t>(rows), 0.f);
   b.valid.assign(static_cast<std::size_t>(rows), 0.f);
   b.tasks.assign(static_cast<std::size_t>(batch_size), 0);
@@ -109,6 +113,7 @@ void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) 
         std::memcpy(b.actions.row(r).data(), &act_[s * act_size_], sizeof(float) * act_size_);
         std::memcpy(b.rewards.row(r).data(), &rew_[s * num_tasks_], sizeof(float) * num_tasks_);
         b.options[static_cast<std::size_t>(r)] = option_[s];
+        b.behaviour_log_probs[static_cast<std::size_t>(r)] = log_prob_[s];
         b.valid[static_cast<std::size_t>(r)] = 1.f;
         b.discounts[static_cast<std::size_t>(r)] = (flags_[s] & kTerminal) ? 0.f : 1.f;
       } else {
@@ -153,6 +158,7 @@ void ReplayBuffer::save(std::ostream& out) const {
   write_vector(out, act_);
   write_vector(out, rew_);
   write_vector(out, option_);
+  write_vector(out, log_prob_);
   write_vector(out, flags_);
   write_vector(out, episode_end_);
   write_vector(out, task_);
@@ -171,6 +177,7 @@ void ReplayBuffer::load(std::istream& in) {
   // Read into fresh arrays so that a truncated archive leaves this buffer untouched.
   auto obs = obs_, act = act_, rew = rew_;
   auto option = option_;
+  auto log_prob = log_prob_;
   auto flags = flags_;
   auto episode_end = episode_end_;
   auto task = task_;
@@ -178,6 +185,7 @@ void ReplayBuffer::load(std::istream& in) {
   read_vector(in, act);
   read_vector(in, rew);
   read_vector(in, option);
+  read_vector(in, log_prob);
   read_vector(in, flags);
   read_vector(in, episode_end);
   read_vector(in, task);
@@ -186,6 +194,7 @@ void ReplayBuffer::load(std::istream& in) {
   act_.swap(act);
   rew_.swap(rew);
   option_.swap(option);
+  log_prob_.swap(log_prob);
   flags_.swap(flags);
   episode_end_.swap(episode_end);
   task_.swap(task);

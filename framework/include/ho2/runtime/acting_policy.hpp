@@ -19,10 +19,14 @@ class ActingPolicy {
  public:
   explicit ActingPolicy(const Experiment& experiment);
 
+  struct Choice {
+    int option = 0;
+    float log_prob = 0;  // log pi_L(a_t | s_t, o_t) of the written action (Retrace needs it)
+  };
   // Draws o_t given the state's previous option, then a_t ~ pi_L(. | s_t, o_t)
-  // (the option's mean when `use_mean`). Writes `action`, returns o_t.
-  int act(std::span<const float> observation, int task, OptionState& state, Rng& rng, bool use_mean,
-          std::span<float> action);
+  // (the option's mean when `use_mean`). Writes `action`.
+  Choice act(std::span<const float> observation, int task, OptionState& state, Rng& rng, bool use_mean,
+             std::span<float> action);
 
   // Copies the learner's parameters.
   void copy_parameters(const ParameterSet& source);

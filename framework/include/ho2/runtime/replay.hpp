@@ -28,6 +28,7 @@ struct Episode {
   std::vector<float> actions;       // L x action_size
   std::vector<float> rewards;       // L x num_tasks
   std::vector<int> options;         // L
+  std::vector<float> log_probs;     // L: behaviour log-density of each action under its option
   bool terminated = false;          // the last step ended the MDP (no bootstrap)
   int task = 0;
 
@@ -66,6 +67,7 @@ class ReplayBuffer {
   std::int64_t capacity_;
   std::vector<float> obs_, act_, rew_;
   std::vector<std::int16_t> option_;
+  std::vector<float> log_prob_;
   std::vector<std::uint8_t> flags_;
   // Per slot: monotonic index of its episode's closing slot. Slots overwritten by
   // newer episodes carry the newer episode's end, so a reader never crosses into
