@@ -64,7 +64,7 @@ for entry in "simulator template_simulator" "policy template_policy" "inference 
              "optimizer template_optimizer"; do
   kind=${entry% *}
   name=${entry#* }
-  grep -Eq "^$kind +$name " "$tmp/plugins.txt" || fail "ho2 plugins does not list $kind $name"
+  grep -Eq "^$kind +$name" "$tmp/plugins.txt" || fail "ho2 plugins does not list $kind $name"
 done
 [ "$(grep -c "$plugin" "$tmp/plugins.txt")" -eq 4 ] || fail "the four plugins are not all from $plugin"
 
