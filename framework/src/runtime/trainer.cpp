@@ -93,7 +93,7 @@ class Run {
     TrainSummary summary;
     summary.interrupted = g_stop.load() || time_up();
     if (evaluations_.empty() || evaluations_.back().env_steps != env_steps_) evaluate();
-    log_row();
+    if (pending_eval_ || last_row_env_ != env_steps_) log_row();
     progress_.finish();
     summary.last_checkpoint = checkpoint();
     summary.env_steps = env_steps_;
