@@ -71,7 +71,11 @@ done
 step "ho2 conformance $plugin"
 run_installed "$ho2" conformance "$plugin"
 
-step "cmake --install of the out-of-tree plugin puts it into the installation's plugin folder"
-"$cmake" --install "$tmp/build"
-[ -n "$(find "$prefix" -path '*/ho2/plugins/libho2_template.so')" ] || fail "the plugin was not installed into the prefix"
+step "cmake --install of the out-of-tree plugin targets the installation's plugin folder"
+# Staged under DESTDIR, so that a wrong destination shows up here instead of being
+# written to the system.
+DESTDIR=$tmp/stage "$cmake" --install "$tmp/build"
+staged=$(find "$tmp/stage" -name libho2_template.so)
+[ "$staged" = "$tmp/stage$prefix/lib/ho2/plugins/libho2_template.so" ] \
+  || fail "the plugin was installed to '${staged#"$tmp/stage"}', not $prefix/lib/ho2/plugins"
 echo "install test passed"
