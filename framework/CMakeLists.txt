@@ -17,10 +17,11 @@ target_compile_definitions(ho2_framework PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(ho2_framework
   PUBLIC Eigen3::Eigen Boost::headers OpenMP::OpenMP_CXX Threads::Threads ${CMAKE_DL_LIBS}
   PRIVATE tomlplusplus::tomlplusplus)
-# Where discovery looks after [plugins] paths and HO2_PLUGIN_PATH.
+# Where discovery looks after [plugins] paths and HO2_PLUGIN_PATH: the build's
+# plugin folder when libho2.so runs from the build tree, else <libdir>/ho2/plugins.
 target_compile_definitions(ho2_framework PRIVATE
   HO2_BUILD_PLUGIN_DIR="${HO2_PLUGIN_OUTPUT_DIR}"
-  HO2_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/ho2/plugins")
+  HO2_BUILD_LIB_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(cli_sources)

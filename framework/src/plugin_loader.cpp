@@ -1,6 +1,8 @@
 // Plugin loading with Boost.DLL (header-only in Boost 1.74, std::filesystem paths).
 #include "ho2/plugin_loader.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
@@ -77,6 +79,14 @@ bool is_elf_shared_object(const fs::path& file) {
 }
 
 std::string str(const char* s) { return s ? s : ""; }
+
+// The folder libho2.so was loaded from.
+fs::path framework_library_dir() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<const void*>(&framework_library_dir), &info) == 0 || info.dli_fname == nullptr) return {};
+  std::error_code ec;
+  return fs::weakly_canonical(fs::path(info.dli_fname), ec).parent_path();
+}
 
 }  // namespace
 
@@ -179,10 +189,14 @@ std::vector<fs::path> PluginRegistry::search_path(const std::vector<fs::path>& c
     for (std::string entry; std::getline(in, entry, ':');)
       if (!entry.empty()) out.emplace_back(entry);
   }
-  for (const fs::path& dir : {fs::path(HO2_BUILD_PLUGIN_DIR), fs::path(HO2_INSTALL_PLUGIN_DIR)}) {
-    std::error_code ec;
-    if (fs::is_directory(dir, ec)) out.push_back(dir);
-  }
+  // The plugins that belong with this libho2.so: the build's folder when it runs
+  // from the build tree, else <its lib folder>/ho2/plugins (so an installation is
+  // relocatable and never picks up a build tree's plugins).
+  std::error_code ec;
+  const fs::path dir = framework_library_dir() == fs::weakly_canonical(HO2_BUILD_LIB_DIR, ec)
+                           ? fs::path(HO2_BUILD_PLUGIN_DIR)
+                           : framework_library_dir() / "ho2" / "plugins";
+  if (fs::is_directory(dir, ec)) out.push_back(dir);
   return out;
 }
 

@@ -8,10 +8,13 @@
 
 #include "ho2/ad/ops.hpp"
 #include "ho2/conformance.hpp"
+#include "run_check.hpp"
 #include "ho2/inference_engine.hpp"
 
 namespace ho2 {
 namespace {
+
+using detail::run_check;
 
 enum class Kind { Options, Mixture, Flat };
 
@@ -156,19 +159,6 @@ std::string check_act(const std::function<PluginPtr<InferenceEngine>()>& make, K
         return "an option with termination probability 0 switched to " + std::to_string(opt);
   }
   return {};
-}
-
-template <class F>
-ConformanceCheck run_check(const std::string& name, F&& body) {
-  ConformanceCheck check{name, false, {}};
-  try {
-    check.detail = body();
-    check.passed = check.detail.empty();
-    if (check.passed) check.detail = "ok";
-  } catch (const std::exception& e) {
-    check.detail = std::string("threw: ") + e.what();
-  }
-  return check;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "ho2/ad/modules.hpp"
 #include "ho2/ad/serialization.hpp"
 #include "ho2/conformance.hpp"
+#include "run_check.hpp"
 #include "ho2/inference/option_filter.hpp"
 #include "ho2/inference/option_sampling.hpp"
 #include "ho2/inference/segment_filter.hpp"
@@ -18,6 +19,8 @@
 
 namespace ho2 {
 namespace {
+
+using detail::run_check;
 
 // Two tasks, a "task" observation group, two action dimensions.
 EnvSpec conformance_env() {
@@ -168,19 +171,6 @@ std::string check_metrics(const Metrics& m) {
     if (!std::isfinite(m[i].second)) return "metric '" + m[i].first + "' is not finite";
   }
   return {};
-}
-
-template <class F>
-ConformanceCheck run_check(const std::string& name, F&& body) {
-  ConformanceCheck check{name, false, {}};
-  try {
-    check.detail = body();
-    check.passed = check.detail.empty();
-    if (check.passed) check.detail = "ok";
-  } catch (const std::exception& e) {
-    check.detail = std::string("threw: ") + e.what();
-  }
-  return check;
 }
 
 }  // namespace

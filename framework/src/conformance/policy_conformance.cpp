@@ -7,12 +7,15 @@
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/conformance.hpp"
+#include "run_check.hpp"
 #include "ho2/env_spec.hpp"
 #include "ho2/policy_head.hpp"
 #include "ho2/rng.hpp"
 
 namespace ho2 {
 namespace {
+
+using detail::run_check;
 
 Matrix uniform(Rng& rng, int rows, int cols, float lo, float hi) {
   Matrix m(rows, cols);
@@ -101,19 +104,6 @@ std::string check_per_row_tasks(PolicyHead& head, const Matrix& obs, std::span<c
              std::to_string(err);
   }
   return {};
-}
-
-template <class F>
-ConformanceCheck run_check(const std::string& name, F&& body) {
-  ConformanceCheck check{name, false, {}};
-  try {
-    check.detail = body();
-    check.passed = check.detail.empty();
-    if (check.passed) check.detail = "ok";
-  } catch (const std::exception& e) {
-    check.detail = std::string("threw: ") + e.what();
-  }
-  return check;
 }
 
 }  // namespace
