@@ -35,12 +35,12 @@ void add_plugins_command(CLI::App& app, Action& action) {
       PluginRegistry registry(opts->search());
       std::cout << "search path:\n";
       for (const auto& p : opts->search()) std::cout << "  " << p.string() << "\n";
-      std::cout << "\n" << std::left << std::setw(11) << "KIND" << std::setw(18) << "NAME" << std::setw(9) << "VERSION"
+      std::cout << "\n" << std::left << std::setw(11) << "KIND" << std::setw(22) << "NAME" << std::setw(9) << "VERSION"
                 << "DESCRIPTION\n";
       for (const PluginInfo* p : registry.plugins())
-        std::cout << std::setw(11) << kind_name(p->kind) << std::setw(18) << p->name << std::setw(9) << p->version
-                  << p->description << "\n"
-                  << std::setw(38) << "" << p->file.string() << "\n";
+        std::cout << std::setw(10) << kind_name(p->kind) << ' ' << std::setw(21) << p->name << ' ' << std::setw(8)
+                  << p->version << ' ' << p->description << "\n"
+                  << std::setw(42) << "" << p->file.string() << "\n";
       std::cout << registry.plugins().size() << " plugins\n";
       return kOk;
     };
