@@ -2,6 +2,7 @@
 // is stored, wrap-around keeps segments consistent, save/load round-trips.
 #include <doctest/doctest.h>
 
+#include <map>
 #include <sstream>
 
 #include "ho2/ad/serialization.hpp"

@@ -3,6 +3,7 @@
 // (MPO, RHPO, HO2) learns the task.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
