@@ -370,6 +370,10 @@ class Run {
   }
 
   void run_async(std::int64_t budget) {
+    constexpr double kSlack = 100;
+    const std::int64_t min_replay = runner_.get_int("min_replay");
+    const double ratio = runner_.get_float("learner_steps_per_env_step");
+    learn_start_atomic_ = learn_start_;
     std::atomic<std::int64_t> steps{env_steps_};
     std::atomic<bool> done{false};
     std::vector<std::thread> threads;
@@ -377,10 +381,26 @@ class Run {
       threads.emplace_back([&, i] {
         std::int64_t since_refresh = 0;
         while (!done.load(std::memory_order_relaxed)) {
-          if (steps.fetch_add(1) >= budget) break;
+          // Rate limit (as Acme's SampleToInsertRatio): once learning runs, an actor
+          // waits while the environment is more than `kSlack` learner steps ahead of
+          // the learner_steps_per_env_step ratio, so a fast simulator cannot flood
+          // the replay with data the learner never fits.
+          if (const std::int64_t start = learn_start_atomic_.load(); start >= 0 && ratio > 0 &&
+              static_cast<double>(steps.load() - start) * ratio > static_cast<double>(learner_steps_.load()) + kSlack) {
+            std::this_thread::sleep_for(std::chrono::microseconds(100));
+            continue;
+          }
+          const std::int64_t step = steps.fetch_add(1);
+          if (step >= budget) break;
           refresh(*actors_[i], since_refresh);
-          std::lock_guard lock(*actor_mutexes_[i]);
-          actors_[i]->step();
+          {
+            std::lock_guard lock(*actor_mutexes_[i]);
+            actors_[i]->step();
+          }
+          // Learning starts at the step the replay first holds min_replay transitions.
+          std::int64_t not_started = -1;
+          if (learn_start_atomic_.load() < 0 && replay_.transitions() >= min_replay)
+            learn_start_atomic_.compare_exchange_strong(not_started, step + 1);
         }
       });
     }
@@ -389,10 +409,9 @@ class Run {
         bool stepped = false;
         {
           std::lock_guard lock(learner_mutex_);
-          if (learn_start_ >= 0) {
-            const std::int64_t due = static_cast<std::int64_t>(std::floor(
-                static_cast<double>(std::min(steps.load(), budget) - learn_start_) *
-                runner_.get_float("learner_steps_per_env_step")));
+          if (const std::int64_t start = learn_start_atomic_.load(); start >= 0) {
+            const std::int64_t due = static_cast<std::int64_t>(
+                std::floor(static_cast<double>(std::min(steps.load(), budget) - start) * ratio));
             if (learner_steps_ < due) {
               learner_step();
               stepped = true;
@@ -405,10 +424,7 @@ class Run {
     });
     while (true) {
       env_steps_ = std::min(steps.load(), budget);
-      if (learn_start_ < 0 && replay_.transitions() >= runner_.get_int("min_replay")) {
-        std::lock_guard lock(learner_mutex_);
-        learn_start_ = env_steps_;
-      }
+      learn_start_ = learn_start_atomic_.load();  // for checkpoints
       periodic(false);
       if (env_steps_ >= budget || should_stop()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -417,6 +433,7 @@ class Run {
     for (auto& t : threads) t.join();
     learner.join();
     env_steps_ = std::min(steps.load(), budget);
+    learn_start_ = learn_start_atomic_.load();
   }
 
   Experiment experiment_;
@@ -439,6 +456,7 @@ class Run {
 
   std::int64_t env_steps_ = 0, episodes_ = 0, blowups_ = 0, learn_start_ = -1;
   std::atomic<std::int64_t> learner_steps_{0};  // written by the learner thread, read by the main thread
+  std::atomic<std::int64_t> learn_start_atomic_{-1};  // learn_start_ as the actor threads read it
   std::int64_t next_eval_ = 0, next_log_ = 0, next_checkpoint_ = 0;
   double wall_s_ = 0, wall_offset_ = 0, last_row_time_ = 0;
   std::int64_t last_row_env_ = 0, last_row_learner_ = 0;

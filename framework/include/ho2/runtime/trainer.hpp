@@ -3,8 +3,8 @@
 //
 // async mode (the seed's setting): N actor threads step their simulators with a
 // policy copy refreshed every `policy_refresh` steps; a learner thread keeps the
-// ratio of learner to environment steps; the main thread evaluates, logs and
-// checkpoints. sync mode: one thread interleaves the same work in a fixed order,
+// ratio of learner to environment steps (actors wait when they run more than 100
+// learner steps ahead of it); the main thread evaluates, logs and checkpoints. sync mode: one thread interleaves the same work in a fixed order,
 // so a seed gives bit-identical metrics, and a resumed run equals an uninterrupted
 // one (checkpoints wait for every actor's episode to end, and carry the replay
 // when `checkpoint_replay` is on).
