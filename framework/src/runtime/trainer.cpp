@@ -316,7 +316,9 @@ class Run {
       throw CheckpointError("the checkpoint has " + std::to_string(s.actor_rngs.size()) + " actors, the experiment " +
                             std::to_string(actors_.size()));
     for (std::size_t i = 0; i < actors_.size(); ++i) actors_[i]->restore(s.actor_rngs[i], s.actor_episodes[i]);
-    if (!s.replay.empty()) {
+    if (s.replay.empty()) {
+      learn_start_ = -1;  // without its replay, learning restarts once min_replay is refilled
+    } else {
       std::istringstream rep(s.replay);
       try {
         replay_.load(rep);
