@@ -22,7 +22,7 @@ constexpr std::array<ho2::SettingSpec, 5> kBulletSettings = {{
 
 // The MuJoCo plugin's room and target geometry, so both backends pose the same task.
 constexpr auto kSettings =
-    ho2::concat_setting_specs(kBulletSettings, ho2::goto_targets_setting_specs({"4.0", "0.5", "1.5", "0.5"}));
+    ho2::concat_setting_specs(kBulletSettings, ho2::goto_targets_setting_specs({"4.0", "0.5", "2.0", "0.5"}));
 
 }  // namespace
 

@@ -15,7 +15,7 @@
 namespace ho2::mujoco {
 
 // The room suits the ant's and quad's size (their legs span about 1.6 m).
-inline constexpr GotoTargetsDefaults kMujocoGotoDefaults{"4.0", "0.5", "1.5", "0.5"};
+inline constexpr GotoTargetsDefaults kMujocoGotoDefaults{"4.0", "0.5", "2.0", "0.5"};
 
 inline constexpr std::array<SettingSpec, 1> kGotoBodySetting = {{
     {"body", SettingType::String, "\"ball\"", 0, 0, "goto_targets: the body that moves", "ball|ant|quad"},
