@@ -134,7 +134,7 @@ TEST_CASE("resolve_settings fills defaults and applies key=value") {
   CHECK_THROWS_AS(resolve_settings(schema, "policy", {"torso=[0]"}), ConfigError);
 }
 
-TEST_CASE("a valid file resolves with defaults and writes back as TOML that validates again") {
+TEST_CASE("a valid simulator and experiment section raise no diagnostics of their own") {
   // Only the framework sections and the simulator are checked here; the other
   // sections' plugins come from the build and are exercised by the config tests of
   // configs/.

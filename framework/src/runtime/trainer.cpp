@@ -84,8 +84,7 @@ class Run {
     next_log_ = next_multiple(env_steps_, runner_.get_int("log_every"));
     next_checkpoint_ = next_multiple(env_steps_, runner_.get_int("checkpoint_every"));
     start_ = Clock::now();
-    wall_offset_ = wall_s_;
-    last_row_time_ = wall_s_;
+    last_row_time_ = wall_offset_;
     last_row_env_ = env_steps_;
     last_row_learner_ = learner_steps_;
     if (runner_.get_string("mode") == "sync") run_sync(budget);
@@ -302,7 +301,7 @@ class Run {
     episodes_ = s.episodes;
     blowups_ = s.blowups;
     learn_start_ = s.learn_start;
-    wall_s_ = s.wall_s;
+    wall_offset_ = s.wall_s;  // wall time continues across resumes
     learner_rng_.set_state(s.learner_rng);
     load_params(policy_->parameters(), s.policy, "policy");
     load_params(target_policy_->parameters(), s.target_policy, "target policy");
@@ -460,7 +459,7 @@ class Run {
   std::atomic<std::int64_t> learner_steps_{0};  // written by the learner thread, read by the main thread
   std::atomic<std::int64_t> learn_start_atomic_{-1};  // learn_start_ as the actor threads read it
   std::int64_t next_eval_ = 0, next_log_ = 0, next_checkpoint_ = 0;
-  double wall_s_ = 0, wall_offset_ = 0, last_row_time_ = 0;
+  double wall_offset_ = 0, last_row_time_ = 0;
   std::int64_t last_row_env_ = 0, last_row_learner_ = 0;
   Clock::time_point start_;
   ActorStats row_stats_;
