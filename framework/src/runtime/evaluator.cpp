@@ -22,7 +22,7 @@ Evaluator::Evaluator(const Experiment& experiment, int episodes_per_task, bool u
     : experiment_(experiment), episodes_(episodes_per_task), use_mean_(use_mean), sim_(experiment.make_simulator()),
       policy_(experiment) {}
 
-EvalResult Evaluator::run(std::int64_t env_steps) {
+EvalResult Evaluator::run(std::int64_t env_steps, const EvalObserver& observer) {
   const EnvSpec& env = experiment_.env();
   std::vector<float> obs(static_cast<std::size_t>(env.observation_size)), action(static_cast<std::size_t>(env.action_size)),
       rewards(static_cast<std::size_t>(env.num_tasks()));
@@ -39,7 +39,8 @@ EvalResult Evaluator::run(std::int64_t env_steps) {
       bool success = false;
       double ret = 0;
       for (int t = 0; t < env.max_episode_steps; ++t) {
-        policy_.act(obs, task, state, rng, use_mean_, action);
+        const int option = policy_.act(obs, task, state, rng, use_mean_, action).option;
+        if (observer) observer({task, e, t, option, obs, action});
         const StepResult r = sim_->step(action, obs, rewards);
         ret += rewards[static_cast<std::size_t>(task)];
         success = success || r.success;

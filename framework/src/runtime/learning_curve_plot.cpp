@@ -6,35 +6,9 @@
 #include <sstream>
 
 #include "ho2/runtime/atomic_file.hpp"
+#include "ho2/runtime/svg.hpp"
 
 namespace ho2 {
-
-namespace {
-
-constexpr const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
-
-// 1, 2 or 5 times a power of ten: the tick step that gives about `ticks` ticks.
-double nice_step(double range, int ticks) {
-  const double raw = range / ticks;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0})
-    if (raw <= m * p) return m * p;
-  return 10 * p;
-}
-
-}  // namespace
 
 void write_learning_curves(const std::filesystem::path& file, const std::string& title,
                            const std::vector<std::string>& task_names, const std::vector<EvalResult>& evals) {
@@ -58,7 +32,7 @@ void write_learning_curves(const std::filesystem::path& file, const std::string&
   std::ostringstream svg;
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' font-size='12'>\n"
       << "<rect width='100%' height='100%' fill='white'/>\n"
-      << "<text x='" << left << "' y='22' font-size='15'>" << escape(title) << ": evaluation return</text>\n";
+      << "<text x='" << left << "' y='22' font-size='15'>" << svg_escape(title) << ": evaluation return</text>\n";
   // Grid and ticks.
   const double ystep = nice_step(ymax - ymin, 6), xstep = nice_step(xmax, 6);
   for (double y = std::ceil(ymin / ystep) * ystep; y <= ymax; y += ystep)
@@ -74,7 +48,7 @@ void write_learning_curves(const std::filesystem::path& file, const std::string&
   for (std::size_t k = 0; k <= tasks; ++k) {
     const bool mean = k == tasks;
     if (mean && tasks < 2) break;
-    const std::string colour = mean ? "#000" : kColours[k % std::size(kColours)];
+    const std::string colour = mean ? "#000" : plot_colour(k);
     svg << "<polyline fill='none' stroke='" << colour << "' stroke-width='2'" << (mean ? " stroke-dasharray='6,4'" : "")
         << " points='";
     for (const auto& e : evals) svg << X(static_cast<double>(e.env_steps)) << "," << Y(mean ? e.mean_return() : e.return_mean[k]) << " ";
@@ -85,7 +59,7 @@ void write_learning_curves(const std::filesystem::path& file, const std::string&
     const double ly = top + 16 + 18 * static_cast<double>(k);
     svg << "<line x1='" << left + pw + 12 << "' x2='" << left + pw + 36 << "' y1='" << ly - 4 << "' y2='" << ly - 4
         << "' stroke='" << colour << "' stroke-width='2'/><text x='" << left + pw + 42 << "' y='" << ly << "'>"
-        << escape(mean ? "mean over tasks" : task_names[k]) << "</text>\n";
+        << svg_escape(mean ? "mean over tasks" : task_names[k]) << "</text>\n";
   }
   svg << "</svg>\n";
   write_file_atomically(file, svg.str());

@@ -480,14 +480,14 @@ TrainSummary train(const ExperimentConfig& config, const std::filesystem::path& 
 }
 
 EvalResult evaluate_checkpoint(const CheckpointState& checkpoint, const std::filesystem::path& config_file,
-                               int episodes_per_task) {
+                               int episodes_per_task, const EvalObserver& observer) {
   const ExperimentConfig config = load_experiment_text(checkpoint.config_toml, config_file);
   Experiment experiment(config);
   auto policy = experiment.make_policy();
   load_params(policy->parameters(), checkpoint.policy, "policy");
   Evaluator evaluator(experiment, episodes_per_task, config.runner.get_string("eval_action") == "mean");
   evaluator.set_parameters(policy->parameters());
-  return evaluator.run(checkpoint.env_steps);
+  return evaluator.run(checkpoint.env_steps, observer);
 }
 
 }  // namespace ho2

@@ -3,6 +3,8 @@
 // instance of its own, with seeds that depend only on the experiment seed and the
 // evaluation's index, so every evaluation of a run sees the same episodes.
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <vector>
 
 #include "ho2/plugin_ptr.hpp"
@@ -21,13 +23,26 @@ struct EvalResult {
   double mean_success() const;
 };
 
+// One evaluation step as the policy chose it, before the simulator stepped: the
+// option analysis (`ho2 analyze`) records these, evaluation itself ignores them.
+struct EvalStep {
+  int task = 0;
+  int episode = 0;  // index among this task's episodes
+  int step = 0;     // step within the episode (0 starts it)
+  int option = 0;
+  std::span<const float> observation;  // s_t
+  std::span<const float> action;       // a_t
+};
+using EvalObserver = std::function<void(const EvalStep&)>;
+
 class Evaluator {
  public:
   Evaluator(const Experiment& experiment, int episodes_per_task, bool use_mean);
   // Takes a copy of the policy's parameters for the next run().
   void set_parameters(const ParameterSet& parameters) { policy_.copy_parameters(parameters); }
-  // Runs the episodes; `env_steps` labels the result.
-  EvalResult run(std::int64_t env_steps);
+  // Runs the episodes; `env_steps` labels the result. `observer`, when set, sees
+  // every step.
+  EvalResult run(std::int64_t env_steps, const EvalObserver& observer = {});
 
  private:
   const Experiment& experiment_;

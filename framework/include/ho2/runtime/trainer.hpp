@@ -34,8 +34,9 @@ TrainSummary train(const ExperimentConfig& config, const std::filesystem::path& 
 // (what SIGINT and SIGTERM do). Safe to call from a signal handler.
 void request_stop();
 
-// Evaluates a checkpoint with the experiment it embeds (`ho2 eval`).
+// Evaluates a checkpoint with the experiment it embeds (`ho2 eval`); `observer`
+// sees every step (`ho2 analyze`).
 EvalResult evaluate_checkpoint(const CheckpointState& checkpoint, const std::filesystem::path& config_file,
-                               int episodes_per_task);
+                               int episodes_per_task, const EvalObserver& observer = {});
 
 }  // namespace ho2
