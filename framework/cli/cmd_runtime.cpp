@@ -1,6 +1,5 @@
-// `ho2 train`, `ho2 eval` and `ho2 analyze`: their arguments are parsed here; the
-// machinery behind them lives in the training runtime (framework/src/runtime) and
-// the option analysis.
+// `ho2 train` and `ho2 eval`: their arguments are parsed here; the machinery
+// behind them lives in the training runtime (framework/src/runtime).
 #include <csignal>
 #include <ctime>
 #include <iostream>
@@ -105,24 +104,6 @@ void add_eval_command(CLI::App& app, Action& action) {
       std::cout << "checkpoint: " << file->string() << "\n";
       print_eval(result, task_names(load_experiment_text(state.config_toml, source)));
       return kOk;
-    };
-  });
-}
-
-void add_analyze_command(CLI::App& app, Action& action) {
-  struct Options {
-    std::vector<std::string> runs;
-    int episodes = 100;
-    bool compare = false;
-  };
-  auto opts = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("analyze", "Option analysis of trained runs (seed Table 2, Figure 10)");
-  cmd->add_option("runs", opts->runs, "run folder(s) or checkpoint(s)")->required();
-  cmd->add_option("--episodes", opts->episodes, "episodes per task")->check(CLI::PositiveNumber);
-  cmd->add_flag("--compare", opts->compare, "aggregate several runs into one table (mean +- std over seeds)");
-  cmd->callback([&action, opts] {
-    action = [opts]() -> int {
-      throw Unavailable("ho2 analyze requires the training runtime and the option analysis, which are not part of this build yet");
     };
   });
 }

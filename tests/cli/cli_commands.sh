@@ -38,5 +38,5 @@ echo "$out" | grep -q "did you mean 'pointmass'" || fail "describe gave no sugge
 
 out=$("$ho2" analyze /nonexistent 2>&1); rc=$?
 [ $rc -eq 1 ] || fail "analyze exited $rc, expected 1"
-echo "$out" | grep -q "requires" || fail "analyze does not say what it requires: $out"
+echo "$out" | grep -q "holds none" || fail "analyze does not say it found no checkpoint: $out"
 echo "cli commands: all checks passed"
