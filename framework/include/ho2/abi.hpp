@@ -11,7 +11,7 @@
 namespace ho2 {
 
 // Bump whenever an interface header, Settings or a factory signature changes.
-inline constexpr std::uint32_t kAbiVersion = 2;
+inline constexpr std::uint32_t kAbiVersion = 3;  // 3: Parameter::trainable
 inline constexpr std::uint32_t kManifestMagic = 0x484F3250u;  // "HO2P"
 
 enum class PluginKind : std::uint32_t { Simulator = 0, PolicyHead = 1, InferenceEngine = 2, Optimizer = 3 };

@@ -8,6 +8,7 @@
 //   [inference]   plugin = "forward", ...
 //   [optimizer]   plugin = "mpo", ...
 //   [runner]      framework settings of the training runtime
+//   [transfer]    sequential transfer: parameters taken from an earlier run
 //
 // Every value is validated against the schema its plugin (or the framework)
 // declares: unknown keys, wrong types, out-of-range values, unknown choices,
@@ -34,6 +35,7 @@ struct PluginSection {
 // The framework's own sections.
 const SettingSchema& experiment_schema();
 const SettingSchema& runner_schema();
+const SettingSchema& transfer_schema();
 
 struct ExperimentConfig {
   std::filesystem::path file;
@@ -44,6 +46,7 @@ struct ExperimentConfig {
   PluginSection inference;
   PluginSection optimizer;
   Settings runner;
+  Settings transfer;  // from, reuse, fine_tune (ho2/runtime/transfer.hpp)
   std::shared_ptr<PluginRegistry> registry;  // the plugins the sections were checked against
 
   // The fully resolved experiment (every default filled in), as TOML.

@@ -35,6 +35,7 @@ void BasicAdam<T>::step() {
   const T eps = static_cast<T>(options_.epsilon);
   for (std::size_t i = 0; i < params_->size(); ++i) {
     BasicParameter<T>& p = (*params_)[i];
+    if (!p.trainable) continue;  // frozen: value and moments unchanged
     if (p.grad.rows() != p.value.rows() || p.grad.cols() != p.value.cols())
       throw std::logic_error("Adam: gradient of '" + p.name + "' is not shaped like its value");
     m_[i] = b1 * m_[i] + (T(1) - b1) * p.grad;

@@ -8,7 +8,8 @@ namespace ho2 {
 template <class T>
 double grad_norm(const BasicParameterSet<T>& params) {
   double sq = 0.0;
-  for (const BasicParameter<T>& p : params) sq += p.grad.template cast<double>().squaredNorm();
+  for (const BasicParameter<T>& p : params)
+    if (p.trainable) sq += p.grad.template cast<double>().squaredNorm();
   return std::sqrt(sq);
 }
 
@@ -18,7 +19,8 @@ double clip_grad_norm(BasicParameterSet<T>& params, double max_norm) {
   const double norm = grad_norm(params);
   if (norm > max_norm) {
     const T scale = static_cast<T>(max_norm / norm);
-    for (BasicParameter<T>& p : params) p.grad *= scale;
+    for (BasicParameter<T>& p : params)
+      if (p.trainable) p.grad *= scale;
   }
   return norm;
 }

@@ -293,7 +293,7 @@ ExperimentConfig load_parsed(toml::table root, const fs::path& file, const std::
 
   ExperimentConfig config;
   config.file = file;
-  std::vector<std::string> sections = {"experiment", "plugins", "runner"};
+  std::vector<std::string> sections = {"experiment", "plugins", "runner", "transfer"};
   sections.insert(sections.end(), std::begin(kPluginSections), std::end(kPluginSections));
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
@@ -305,6 +305,7 @@ ExperimentConfig load_parsed(toml::table root, const fs::path& file, const std::
 
   config.experiment = resolve_table(root["experiment"].as_table(), experiment_schema(), "experiment", {}, diag);
   config.runner = resolve_table(root["runner"].as_table(), runner_schema(), "runner", {}, diag);
+  config.transfer = resolve_table(root["transfer"].as_table(), transfer_schema(), "transfer", {}, diag);
 
   // [plugins] paths are relative to the experiment file.
   if (const toml::table* plugins = root["plugins"].as_table()) {
@@ -396,6 +397,7 @@ std::string ExperimentConfig::resolved_toml() const {
   write_section(out, "inference", inference.plugin, inference.settings);
   write_section(out, "optimizer", optimizer.plugin, optimizer.settings);
   write_section(out, "runner", "", runner);
+  write_section(out, "transfer", "", transfer);
   return out.str();
 }
 

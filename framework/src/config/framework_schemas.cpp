@@ -1,4 +1,4 @@
-// The settings of the framework's own sections, [experiment] and [runner].
+// The settings of the framework's own sections, [experiment], [runner] and [transfer].
 #include <limits>
 
 #include "ho2/experiment_config.hpp"
@@ -37,6 +37,19 @@ constexpr SettingSpec kRunner[] = {
     {"learner_threads", SettingType::Int, "2", 1, 256, "threads for the learner's matrix products", nullptr},
     {"log_every", SettingType::Int, "1000", 1, 1e12, "environment steps between metrics rows", nullptr},
     {"time_limit_s", SettingType::Float, "0", 0, kInf, "stop after this many seconds of wall time (0: no limit)", nullptr},
+    {"tasks", SettingType::StringList, "[]", 0, 0,
+     "the simulator's tasks this run trains and evaluates on, by name (empty: all); the rest are hidden", nullptr},
+};
+
+// Sequential transfer (seed B.3): a new run starts from an earlier run's parameters.
+constexpr SettingSpec kTransfer[] = {
+    {"from", SettingType::String, "\"\"", 0, 0,
+     "run folder (its newest checkpoint) or checkpoint file to take parameters from; empty: no transfer", nullptr},
+    {"reuse", SettingType::StringList, "[\"options\"]", 0, 0,
+     "policy parts whose parameters are taken: options (with the options' torso), controller, terminations",
+     "options|controller|terminations"},
+    {"fine_tune", SettingType::Bool, "true", 0, 0,
+     "keep training the taken parameters; false freezes them (the optimizer never changes them)", nullptr},
 };
 
 }  // namespace
@@ -48,6 +61,11 @@ const SettingSchema& experiment_schema() {
 
 const SettingSchema& runner_schema() {
   static const SettingSchema schema = make_schema(kRunner, std::size(kRunner));
+  return schema;
+}
+
+const SettingSchema& transfer_schema() {
+  static const SettingSchema schema = make_schema(kTransfer, std::size(kTransfer));
   return schema;
 }
 

@@ -20,6 +20,7 @@
 #include "ho2/runtime/learning_curve_plot.hpp"
 #include "ho2/runtime/metrics_log.hpp"
 #include "ho2/runtime/replay.hpp"
+#include "ho2/runtime/transfer.hpp"
 #include "ho2/threads.hpp"
 
 namespace ho2 {
@@ -56,6 +57,11 @@ class Run {
                    runner_.get_string("eval_action") == "mean"),
         learner_rng_(Rng(experiment_.seed()).split(0x1ea7)) {
     set_num_threads(static_cast<int>(runner_.get_int("learner_threads")));
+    // [transfer]: before the optimizer and the target policy see the parameters.
+    if (const TransferResult t = apply_transfer(experiment_.config().transfer, policy_->parameters(), resume.has_value());
+        !t.checkpoint.empty())
+      std::cerr << "transfer: " << t.taken.size() << " parameters from " << t.checkpoint.string()
+                << (t.frozen ? " (frozen)\n" : " (fine-tuned)\n");
     target_policy_->parameters().copy_from(policy_->parameters());
     OptimizerContext ctx;
     ctx.env = &env_;

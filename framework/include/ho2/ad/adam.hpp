@@ -20,7 +20,8 @@ struct AdamOptions {
 template <class T>
 class BasicAdam {
  public:
-  // Optimises every parameter of params (also ones added later); params must outlive it.
+  // Optimises every trainable parameter of params (also ones added later; frozen ones,
+  // Parameter::trainable false, keep value and moments); params must outlive it.
   explicit BasicAdam(BasicParameterSet<T>& params, AdamOptions options = {});
   // One update from the accumulated gradients (they are not zeroed).
   void step();

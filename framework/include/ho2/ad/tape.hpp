@@ -34,11 +34,16 @@ using Matrix = MatrixT<float>;
 using MatrixD = MatrixT<double>;
 
 // A trainable tensor: its value and the gradient accumulated by BasicTape::backward.
+// `trainable` false freezes it (sequential transfer with fine_tune = false): the
+// framework's Adam leaves it unchanged and grad_norm / clip_grad_norm skip it; an
+// optimizer with its own update rule must skip it too. Gradients still flow through
+// it to the parameters before it.
 template <class T>
 struct BasicParameter {
   std::string name;
   MatrixT<T> value;
   MatrixT<T> grad;
+  bool trainable = true;
 };
 
 template <class T>
