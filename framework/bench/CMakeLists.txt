@@ -28,3 +28,10 @@ set(bench_learner_sources
   ${PROJECT_SOURCE_DIR}/optimizers/mpo/task_replication.cpp)
 add_executable(bench_learner bench_learner.cpp ${bench_learner_sources})
 target_link_libraries(bench_learner PRIVATE ho2_framework)
+
+# Actor throughput with the HO2 policy in the loop next to the raw simulator rate,
+# and the quickstart's end-to-end rate; loads the plugins as a run does.
+add_executable(bench_actors bench_actors.cpp)
+target_link_libraries(bench_actors PRIVATE ho2_framework)
+target_compile_definitions(bench_actors PRIVATE HO2_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_actors mujoco bullet options forward mpo)

@@ -172,7 +172,10 @@ OptionNetworkOutput<T> OptionNetwork<T>::forward(BasicTape<T>& tape, const Matri
   for (std::size_t i = 0; i < torsos_.size(); ++i) {
     const std::vector<int>& cols = torso_columns_[i];
     const bool all = static_cast<Eigen::Index>(cols.size()) == observation.cols();
-    const BasicVar<T> in = all ? tape.constant(observation) : tape.constant_expr(observation(Eigen::all, cols));
+    // A span, not the vector: an IndexedView holds its indices by value, and copying
+    // the vector would allocate on every forward (actors run one row per step).
+    const BasicVar<T> in =
+        all ? tape.constant(observation) : tape.constant_expr(observation(Eigen::all, std::span<const int>(cols)));
     features_[i] = torsos_[i] ? (*torsos_[i])(in) : in;
   }
   OptionNetworkOutput<T> out;
