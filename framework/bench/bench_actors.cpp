@@ -14,6 +14,8 @@
 //   <task>_raw_cpu_steps_per_s, <task>_actor_cpu_steps_per_s_t1, <task>_actor_cpu_ratio_t1
 //                                   the same per second of the measuring thread's CPU
 //                                   time: comparable when other jobs load the machine
+//   <task>_policy_loop_cpu_steps_per_s  act + step alone, without the Actor's episode
+//                                   record (CPU rate)
 //   <task>_act_cpu_us_per_step      ActingPolicy::act alone, thread CPU microseconds per call
 //   <task>_act_allocations_per_step heap allocations per act call (target: 0)
 //   quickstart_end_to_end_env_steps_per_s   train(configs/quickstart.toml) for a short
@@ -177,6 +179,31 @@ Rate raw_rate(const ho2::Experiment& experiment, const std::vector<float>& actio
   });
 }
 
+// ActingPolicy::act then Simulator::step in one loop, without the Actor's episode
+// record and replay append: separates the policy's cost from the bookkeeping's.
+Rate policy_loop_rate(const ho2::Experiment& experiment, double seconds) {
+  auto sim = experiment.make_simulator();
+  const ho2::EnvSpec& spec = sim->spec();
+  ho2::ActingPolicy policy(experiment);
+  ho2::Rng rng(9);
+  ho2::OptionState state;
+  std::vector<float> obs(static_cast<std::size_t>(spec.observation_size)), rewards(static_cast<std::size_t>(spec.num_tasks()));
+  std::vector<float> action(static_cast<std::size_t>(spec.action_size));
+  std::uint64_t episode = 0;
+  sim->reset(episode, 0, obs);
+  return rate(seconds, [&] {
+    for (int i = 0; i < kBlock; ++i) {
+      policy.act(obs, static_cast<int>(episode % static_cast<std::uint64_t>(spec.num_tasks())), state, rng, false, action);
+      const ho2::StepResult r = sim->step(action, obs, rewards);
+      if (r.terminated || r.truncated) {
+        ++episode;
+        state = ho2::OptionState{};
+        sim->reset(episode, static_cast<int>(episode % static_cast<std::uint64_t>(spec.num_tasks())), obs);
+      }
+    }
+  });
+}
+
 // T actors, each stepping its own simulator on its own thread, into one replay; the
 // CPU rate is steps over the actor threads' CPU time summed.
 Rate actor_rate(const ho2::Experiment& experiment, int threads, double seconds) {
@@ -251,6 +278,7 @@ void bench_task(const fs::path& quickstart, const Task& task) {
   actor_rate(experiment, 1, kWarmupSeconds);
   const Rate t1 = actor_rate(experiment, 1, kSeconds);
   const Rate t2 = actor_rate(experiment, 2, kSeconds);
+  const Rate loop = policy_loop_rate(experiment, kSeconds);
   const ActCost act = act_cost(experiment, kSeconds / 2);
   const char* k = task.key.c_str();
   std::printf("%s_raw_steps_per_s %.0f\n", k, raw.wall);
@@ -261,6 +289,7 @@ void bench_task(const fs::path& quickstart, const Task& task) {
   std::printf("%s_raw_cpu_steps_per_s %.0f\n", k, raw.cpu);
   std::printf("%s_actor_cpu_steps_per_s_t1 %.0f\n", k, t1.cpu);
   std::printf("%s_actor_cpu_ratio_t1 %.3f\n", k, t1.cpu / raw.cpu);
+  std::printf("%s_policy_loop_cpu_steps_per_s %.0f\n", k, loop.cpu);
   std::printf("%s_act_cpu_us_per_step %.2f\n", k, act.us);
   std::printf("%s_act_allocations_per_step %.3f\n", k, act.allocations);
   std::fflush(stdout);
