@@ -81,6 +81,8 @@ TEST_CASE("analysis.json round trip keeps every field, undefined scores as null"
   CHECK(back.settings.task_groups == r.settings.task_groups);
   CHECK_THROWS_AS(report_from_json(Json::parse("{\"run\": \"x\"}")), JsonError);
   CHECK_THROWS_AS(Json::parse("{\"a\": [1, 2"), JsonError);
+  CHECK(Json(std::int64_t{12345678901}).dump() == "12345678901\n");  // counts stay exact
+  CHECK(Json::parse("[\"a\\\"b\", -1.5e-3, true, null]").dump() == "[\"a\\\"b\", -0.0015, true, null]\n");
 }
 
 TEST_CASE("compare: one row per scenario in Table 2 order, mean and sample std over seeds") {

@@ -167,8 +167,10 @@ void Json::dump(std::string& out, int indent) const {
     if (!std::isfinite(*d)) {
       out += "null";  // JSON has no NaN or infinity
     } else {
+      // Counts stay exact integers; other numbers keep 9 significant digits.
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.9g", *d);
+      if (*d == std::floor(*d) && std::abs(*d) < 9e15) std::snprintf(buf, sizeof buf, "%.0f", *d);
+      else std::snprintf(buf, sizeof buf, "%.9g", *d);
       out += buf;
     }
   } else if (auto* s = std::get_if<std::string>(&value_)) {

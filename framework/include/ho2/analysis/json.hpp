@@ -46,7 +46,7 @@ class Json {
   // Adds a member to an object (a null value becomes an empty object).
   Json& set(const std::string& key, Json value);
 
-  // Two-space indented text; numbers with up to 9 significant digits.
+  // Two-space indented text; integral numbers exact, others with 9 significant digits.
   std::string dump() const;
   // Throws JsonError naming the offset of the first problem.
   static Json parse(std::string_view text);
