@@ -1,6 +1,6 @@
 #include "ho2/analysis/option_analysis.hpp"
 
-#include <algorithm>
+#include <utility>
 #include <set>
 #include <stdexcept>
 

@@ -2,9 +2,8 @@
 // The little JSON that analysis.json needs, written and read back by `ho2 analyze
 // --compare`: null, booleans, numbers, strings, arrays and objects (keys kept in
 // order). A hand-written reader of a page is less than a new dependency.
+#include <cstddef>
 #include <cstdint>
-#include <map>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
