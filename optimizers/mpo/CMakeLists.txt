@@ -10,3 +10,4 @@ ho2_add_plugin(mpo SOURCES ${mpo_sources} register.cpp)
 
 ho2_add_test(NAME test_mpo_math SOURCES tests/test_mpo_math.cpp tests/test_critic_targets.cpp)
 ho2_add_test(NAME test_mpo_optimizer SOURCES tests/test_mpo_optimizer.cpp ${mpo_sources})
+ho2_add_test(NAME test_mpo_learning SOURCES tests/test_mpo_learning.cpp ${mpo_sources})

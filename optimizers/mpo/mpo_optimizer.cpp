@@ -137,6 +137,11 @@ Metrics MpoOptimizer::step(const SegmentBatch& batch) {
 void MpoOptimizer::prepare_rows(const SegmentBatch& batch) {
   mpo::replicate_tasks(batch, *context_.env, rows_);
   const int T = rows_.steps, B = rows_.batch, R = T * B;
+  // Adam moves every weight by about the learning rate per step whatever the
+  // gradient's size, so a critic whose values are in the thousands (the seed's +60
+  // per step) needs many more steps than one in units of ~1: scale the rewards.
+  if (config_.reward_scale != 1.0)
+    for (float& r : rows_.reward) r *= static_cast<float>(config_.reward_scale);
   double valid = 0;
   for (float v : rows_.valid) valid += v;
   const float inv = valid > 0 ? static_cast<float>(1.0 / valid) : 0.0f;

@@ -22,6 +22,7 @@ MpoConfig read_mpo_config(const Settings& s) {
   c.epsilon_t = s.get_float("epsilon_t");
   c.action_samples = static_cast<int>(s.get_int("action_samples"));
   c.gamma = s.get_float("gamma");
+  c.reward_scale = s.get_float("reward_scale");
   c.policy_learning_rate = s.get_float("policy_learning_rate");
   c.critic_learning_rate = s.get_float("critic_learning_rate");
   c.dual_learning_rate = s.get_float("dual_learning_rate");

@@ -21,6 +21,7 @@ inline constexpr SettingSpec kMpoSettings[] = {
     {"epsilon_t", SettingType::Float, "1e-4", 1e-9, 100.0, "trust region T_T of the termination Bernoullis (Eq. 16)", nullptr},
     {"action_samples", SettingType::Int, "20", 1, 4096, "N: (option, action) samples per state in the E-step", nullptr},
     {"gamma", SettingType::Float, "0.99", 0.0, 1.0, "discount factor", nullptr},
+    {"reward_scale", SettingType::Float, "1.0", 1e-9, kNoMax, "factor on every reward before the critic sees it (Q is learned in scaled units)", nullptr},
     {"policy_learning_rate", SettingType::Float, "3e-4", 0.0, 1.0, "Adam learning rate of the policy", nullptr},
     {"critic_learning_rate", SettingType::Float, "3e-4", 0.0, 1.0, "Adam learning rate of the critic", nullptr},
     {"dual_learning_rate", SettingType::Float, "1e-2", 0.0, 10.0, "Adam learning rate of the temperature and the Lagrange multipliers", nullptr},
@@ -51,6 +52,7 @@ struct MpoConfig {
   double epsilon_t = 1e-4;
   int action_samples = 20;
   double gamma = 0.99;
+  double reward_scale = 1.0;
   double policy_learning_rate = 3e-4;
   double critic_learning_rate = 3e-4;
   double dual_learning_rate = 1e-2;

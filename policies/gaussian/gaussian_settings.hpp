@@ -12,6 +12,7 @@ inline constexpr SettingSpec kGaussianPolicySettings[] = {
     policy_settings::kInitScale,
     policy_settings::kMinScale,
     policy_settings::kSpreadOptionMeans,
+    policy_settings::kTanhMean,
     policy_settings::kOptionGroups,
 };
 

@@ -13,6 +13,7 @@ inline constexpr SettingSpec kOptionPolicySettings[] = {
     policy_settings::kInitScale,
     policy_settings::kMinScale,
     policy_settings::kSpreadOptionMeans,
+    policy_settings::kTanhMean,
     policy_settings::kMultiTaskHeads,
     policy_settings::kOptionGroups,
     policy_settings::kControllerGroups,

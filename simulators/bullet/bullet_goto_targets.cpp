@@ -115,10 +115,10 @@ StepResult BulletGotoTargets::step(std::span<const float> action, std::span<floa
   const auto points = std::span(reach_points_).first(body.reach_point_count());
   body.write_reach_points(points);
   StepResult result;
+  // Reaching the target pays every step and never ends the episode (ho2/sim/goto_targets.hpp).
   result.success = write_goto_rewards(layout_, config_.geometry.target_half_size, points, task_, rewards);
-  result.terminated = result.success;
-  result.truncated = !result.terminated && steps_ >= config_.max_episode_steps;
-  running_ = !(result.terminated || result.truncated);
+  result.truncated = steps_ >= config_.max_episode_steps;
+  running_ = !result.truncated;
   return result;
 }
 

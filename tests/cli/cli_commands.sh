@@ -11,7 +11,8 @@ fail() { echo "FAIL: $*"; exit 1; }
 sed 's/^seed = 1$/sed = 1/' "$src/configs/pointmass.toml" > "$tmp/misspelled.toml"
 out=$("$ho2" check "$tmp/misspelled.toml" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "check on a misspelled key exited $rc, expected 2"
-echo "$out" | grep -q "misspelled.toml:6:1: experiment.sed: unknown setting (did you mean 'seed'?)" ||
+line=$(grep -n '^sed = 1$' "$tmp/misspelled.toml" | cut -d: -f1)
+echo "$out" | grep -q "misspelled.toml:$line:1: experiment.sed: unknown setting (did you mean 'seed'?)" ||
   fail "check did not name line, column and suggestion: $out"
 
 "$ho2" check -q "$src/configs/pointmass.toml" || fail "check on a valid file failed"

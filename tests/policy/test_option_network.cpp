@@ -56,24 +56,47 @@ float max_diff(const Matrix& a, const Matrix& b) { return (a - b).cwiseAbs().max
 TEST_CASE("option means start spread between the action bounds, scales at init_scale") {
   OptionNetworkConfig c;
   c.num_options = 4;
-  for (bool head : {false, true}) {
-    c.head = head ? std::vector<int>{16} : std::vector<int>{};
-    Net n(c, env_with_groups());
-    const Values v = run(n, random_obs(2, 8, 7));
-    const float lo[2] = {-1.f, 0.f}, hi[2] = {1.f, 4.f};
-    for (int o = 0; o < 4; ++o)
-      for (int d = 0; d < 2; ++d) {
-        const float want = lo[d] + (o + 0.5f) / 4.f * (hi[d] - lo[d]);
-        INFO("head layers " << head << " option " << o << " dim " << d);
-        CHECK((v.mean.col(o * 2 + d).array() - want).abs().maxCoeff() < 0.05f * (hi[d] - lo[d]));
-      }
-    CHECK((v.stddev.array() - float(c.init_scale + c.min_scale)).abs().maxCoeff() < 0.02f);
-  }
+  for (bool squash : {true, false})
+    for (bool head : {false, true}) {
+      c.tanh_mean = squash;
+      c.head = head ? std::vector<int>{16} : std::vector<int>{};
+      Net n(c, env_with_groups());
+      const Values v = run(n, random_obs(2, 8, 7));
+      const float lo[2] = {-1.f, 0.f}, hi[2] = {1.f, 4.f};
+      for (int o = 0; o < 4; ++o)
+        for (int d = 0; d < 2; ++d) {
+          const float want = lo[d] + (o + 0.5f) / 4.f * (hi[d] - lo[d]);
+          INFO("tanh_mean " << squash << " head layers " << head << " option " << o << " dim " << d);
+          CHECK((v.mean.col(o * 2 + d).array() - want).abs().maxCoeff() < 0.05f * (hi[d] - lo[d]));
+        }
+      CHECK((v.stddev.array() - float(c.init_scale + c.min_scale)).abs().maxCoeff() < 0.02f);
+    }
   c.spread_option_means = false;
   Net flat(c, env_with_groups());
   const Values v = run(flat, random_obs(2, 8, 7));
   CHECK((v.mean.col(0).array() - 0.f).abs().maxCoeff() < 0.1f);
   CHECK((v.mean.col(1).array() - 2.f).abs().maxCoeff() < 0.2f);
+}
+
+TEST_CASE("tanh_mean keeps every mean inside the action bounds, however far its pre-activation goes") {
+  OptionNetworkConfig c;
+  c.num_options = 2;
+  c.torso = {8};
+  for (bool squash : {true, false}) {
+    c.tanh_mean = squash;
+    Net n(c, env_with_groups());
+    Matrix& bias = n.params.get("options.mean.bias").value;
+    for (Eigen::Index j = 0; j < bias.cols(); ++j) bias(0, j) = j % 2 == 0 ? 50.f : -50.f;
+    const Values v = run(n, random_obs(4, 6, 7));
+    const bool inside = (v.mean.col(0).array() <= 1.f).all() && (v.mean.col(1).array() >= 0.f).all() &&
+                        (v.mean.col(2).array() <= 1.f).all() && (v.mean.col(3).array() >= 0.f).all();
+    CAPTURE(squash);
+    CHECK(inside == squash);
+    if (squash) {  // saturated at the bounds: high for even columns, low for odd ones
+      CHECK(v.mean.col(0).minCoeff() == doctest::Approx(1.f));
+      CHECK(v.mean.col(1).maxCoeff() == doctest::Approx(0.f));
+    }
+  }
 }
 
 TEST_CASE("the stddev never falls below min_scale") {
@@ -186,6 +209,7 @@ TEST_CASE("network settings: defaults follow seed Table 3") {
                                           policy_settings::kInitScale,
                                           policy_settings::kMinScale,
                                           policy_settings::kSpreadOptionMeans,
+                                          policy_settings::kTanhMean,
                                           policy_settings::kMultiTaskHeads,
                                           policy_settings::kOptionGroups,
                                           policy_settings::kControllerGroups,
@@ -199,6 +223,7 @@ TEST_CASE("network settings: defaults follow seed Table 3") {
   CHECK(c.layer_norm_first);
   CHECK(c.num_options == 4);
   CHECK(c.spread_option_means);
+  CHECK(c.tanh_mean);
   CHECK_FALSE(c.multi_task_heads);
   const Settings t = resolve_settings(make_schema(table.data(), static_cast<std::uint32_t>(table.size())), "policy",
                                       {"activation=\"relu\"", "head=[100]", "option_groups=[\"proprio\"]"});

@@ -1,6 +1,6 @@
 // The runtime end to end on the point mass: sync mode is bit-reproducible, a run
-// resumed from a checkpoint equals the uninterrupted run, and every algorithm
-// (MPO, RHPO, HO2) learns the task.
+// resumed from a checkpoint equals the uninterrupted run, checkpoints are checked
+// (learning itself: test_learning.cpp).
 #include <doctest/doctest.h>
 
 #include <algorithm>

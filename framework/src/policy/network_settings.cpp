@@ -32,6 +32,7 @@ OptionNetworkConfig network_config(const Settings& s, bool controller, bool term
   c.init_scale = s.get_float(kInitScale.name);
   c.min_scale = s.get_float(kMinScale.name);
   c.spread_option_means = s.get_bool(kSpreadOptionMeans.name);
+  c.tanh_mean = s.get_bool(kTanhMean.name);
   c.multi_task_heads = s.has(kMultiTaskHeads.name) && s.get_bool(kMultiTaskHeads.name);
   c.option_groups = s.get_string_list(kOptionGroups.name);
   if (s.has(kControllerGroups.name)) c.controller_groups = s.get_string_list(kControllerGroups.name);

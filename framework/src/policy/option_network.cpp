@@ -61,11 +61,22 @@ OptionNetwork<T>::OptionNetwork(BasicParameterSet<T>& params, const OptionNetwor
   const int in = torso_width_[options_torso_];
   // Mean biases: option o starts at the centre of the o-th of K equal slices of
   // [low, high] per action dimension (seed B.1); without spreading, at the centre.
+  // With squashed means the bias is the pre-tanh value of that point.
+  const bool squash = bounded && config.tanh_mean;
   auto mean_bias = [&](int o, int d) {
     const double lo = bounded ? env.action_low[d] : -1.0, hi = bounded ? env.action_high[d] : 1.0;
     const double f = config.spread_option_means ? (o + 0.5) / k_ : 0.5;
-    return T(lo + f * (hi - lo));
+    return T(squash ? std::atanh(2.0 * f - 1.0) : lo + f * (hi - lo));
   };
+  if (squash) {
+    mean_half_.resize(1, k_ * a_);
+    mean_mid_.resize(1, k_ * a_);
+    for (int o = 0; o < k_; ++o)
+      for (int d = 0; d < a_; ++d) {
+        mean_half_(0, o * a_ + d) = T(0.5 * (env.action_high[d] - env.action_low[d]));
+        mean_mid_(0, o * a_ + d) = T(0.5 * (env.action_high[d] + env.action_low[d]));
+      }
+  }
   if (config.head.empty()) {
     mean_.emplace(params, "options.mean", in, k_ * a_, rng);
     scale_.emplace(params, "options.scale", in, k_ * a_, rng);
@@ -194,6 +205,7 @@ OptionNetworkOutput<T> OptionNetwork<T>::forward(BasicTape<T>& tape, const Matri
     out.mean = concat_cols(means);
     scale_pre = concat_cols(scales);
   }
+  if (mean_half_.size() > 0) out.mean = tanh(out.mean) * tape.constant(mean_half_) + tape.constant(mean_mid_);
   // softplus(0) = log 2: the scale starts at init_scale (+ the floor).
   out.stddev = affine(softplus(scale_pre), T(config_.init_scale / std::log(2.0)), T(config_.min_scale));
   if (controller_.present) out.controller_logits = logits(controller_, task);

@@ -1,6 +1,6 @@
 // The physics is real: the ball rolls along its heading and steers, the ant stands
 // under zero action and its motors move its joints and lift its torso, and reaching
-// a target pays +60 and ends the episode with success.
+// a target pays +60 with success (the episode goes on: goto episodes never terminate).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -74,7 +74,7 @@ TEST_CASE("bullet ball: a steer torque turns the heading") {
   CHECK(std::remainder(yaw - yaw0, 2 * M_PI) > 0.1);
 }
 
-TEST_CASE("bullet ball: driving to the active target pays +60 and succeeds") {
+TEST_CASE("bullet ball: driving to the active target pays +60 and succeeds without ending the episode") {
   for (int task = 0; task < 3; ++task) {
     CAPTURE(task);
     ho2::BulletGotoTargets sim(bullet_test::config_for(BulletBodyKind::Ball));
@@ -82,13 +82,13 @@ TEST_CASE("bullet ball: driving to the active target pays +60 and succeeds") {
     sim.reset(30 + task, task, b.observation);
     ho2::StepResult r;
     int steps = 0;
-    while (!(r.terminated || r.truncated)) {
+    while (!(r.success || r.terminated || r.truncated)) {
       drive_ball(b.observation, task, b.action);
       r = sim.step(b.action, b.observation, b.rewards);
       ++steps;
     }
     CHECK(r.success);
-    CHECK(r.terminated);
+    CHECK_FALSE(r.terminated);
     CHECK_FALSE(r.truncated);
     CHECK(b.rewards[task] == 60.0f);
     for (float reward : b.rewards) CHECK((reward == 0.0f || reward == 60.0f));
@@ -135,7 +135,7 @@ TEST_CASE("bullet ant: ankle motors lift the torso, hip motors swing the legs to
   }
 }
 
-TEST_CASE("bullet ant: a foot inside the active target's square pays +60 and succeeds") {
+TEST_CASE("bullet ant: a foot inside the active target's square pays +60 and succeeds, without termination") {
   // Targets 0.6 m from the spawn with squares of half side 0.4: the torso centre
   // (at least 0.6 m away, more than the 0.57 m half diagonal) is outside every
   // square, but the feet, 1.06 m out along the diagonals, often fall inside one.
@@ -155,11 +155,11 @@ TEST_CASE("bullet ant: a foot inside the active target's square pays +60 and suc
       const btVector3 torso = sim.scene().body().torso().position;
       const ho2::PlanarPoint centre{torso.x(), torso.y()};
       CHECK_FALSE(ho2::inside_target_square(sim.layout().targets[target], 0.4, centre));
-      // The same episode with that target active ends at once with success.
+      // The same episode with that target active succeeds at once and goes on.
       sim.reset(seed, target, b.observation);
       const ho2::StepResult r = sim.step(b.action, b.observation, b.rewards);
       CHECK(r.success);
-      CHECK(r.terminated);
+      CHECK_FALSE(r.terminated);
       CHECK(b.rewards[target] == 60.0f);
       ++found;
       break;

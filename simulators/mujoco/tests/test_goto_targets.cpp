@@ -162,7 +162,7 @@ TEST_CASE("ball: roll torque rolls the ball forward along its heading") {
   CHECK(at(*sim, e.obs, "proprio", 0) == doctest::Approx(0.25f).epsilon(0.02));  // rests on the floor
 }
 
-TEST_CASE("ball: steering at the active target reaches it, pays +60 and ends with success") {
+TEST_CASE("ball: steering at the active target reaches it and pays +60 with success, without ending the episode") {
   auto sim = make_goto("ball");
   Episode e(*sim);
   for (int task = 0; task < 3; ++task) {
@@ -177,9 +177,11 @@ TEST_CASE("ball: steering at the active target reaches it, pays +60 and ends wit
       const std::vector<float> action = {2.0f * bearing - 0.3f * yaw_rate, std::abs(bearing) < 0.5f ? 1.0f : 0.2f};
       const auto r = sim->step(action, e.obs, e.rewards);
       REQUIRE(!r.blew_up);
-      if (r.terminated) {
-        success = r.success;
+      REQUIRE(!r.terminated);  // success never ends a goto episode
+      if (r.success) {
+        success = true;
         CHECK(e.rewards[task] == 60.0f);
+        CHECK(!r.truncated);
         break;
       }
       CHECK(e.rewards[task] == 0.0f);
@@ -209,7 +211,7 @@ TEST_CASE("ant and quad: zero action keeps the body upright on its legs") {
   }
 }
 
-TEST_CASE("ant and quad: a foot inside the active target's square pays +60 and ends with success") {
+TEST_CASE("ant and quad: a foot inside the active target's square pays +60 with success, never termination") {
   // Targets may spawn 0.75 m from the spawn point, within the legs' reach (feet
   // rest about 1 m from the torso centre): seeds where a target square holds a
   // foot right after spawning show the reward, and success only for the active task.
@@ -229,13 +231,11 @@ TEST_CASE("ant and quad: a foot inside the active target's square pays +60 and e
         sim->reset(seed, task, e.obs);
         const auto r = sim->step(zero, e.obs, e.rewards);
         CHECK(e.rewards[reached] == 60.0f);
-        if (task == reached) {
-          CHECK(r.terminated);
+        CHECK(!r.terminated);
+        if (task == reached)
           CHECK(r.success);
-        } else if (e.rewards[task] == 0.0f) {
-          CHECK(!r.terminated);
+        else if (e.rewards[task] == 0.0f)
           CHECK(!r.success);
-        }
       }
       ++found;
     }

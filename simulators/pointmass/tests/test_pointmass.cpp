@@ -32,6 +32,8 @@ struct Episode {
   ho2::StepResult last;
   std::array<float, 3> last_rewards{};
   float total_active_reward = 0.0f;
+  int first_success = -1;  // step (1-based) of the first success, -1 if none
+  int success_steps = 0;
 };
 
 template <class Policy>
@@ -46,6 +48,10 @@ Episode run_episode(ho2::PointMass& sim, std::uint64_t seed, int task, Policy&& 
     ++e.steps;
     e.last_rewards = rewards;
     e.total_active_reward += rewards[task];
+    if (e.last.success) {
+      if (e.first_success < 0) e.first_success = e.steps;
+      ++e.success_steps;
+    }
     if (e.last.terminated || e.last.truncated) return e;
   }
 }
@@ -108,21 +114,25 @@ TEST_CASE("pointmass: bit-identical under the same seed, different across seeds"
   CHECK(oa != ob);
 }
 
-TEST_CASE("pointmass: a scripted policy reaches every task's target") {
+TEST_CASE("pointmass: a scripted policy reaches every task's target, stays and is paid every step inside") {
   ho2::PointMass sim{ho2::PointMassConfig{}};
   int longest = 0;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {
     for (int task = 0; task < 3; ++task) {
       const auto e = run_episode(sim, seed, task, [task](const auto& obs) { return drive_to_target(obs, task); });
-      REQUIRE(e.last.terminated);
-      REQUIRE(e.last.success);
-      REQUIRE_FALSE(e.last.truncated);
+      // Success never terminates: the episode runs to the time limit.
+      REQUIRE_FALSE(e.last.terminated);
+      REQUIRE(e.last.truncated);
+      REQUIRE(e.steps == 100);
+      REQUIRE(e.first_success > 0);
+      REQUIRE(e.last.success);  // still inside at the end
       REQUIRE(e.last_rewards[task] == 60.0f);
-      REQUIRE(e.total_active_reward == 60.0f);  // sparse: only on arrival
-      longest = std::max(longest, e.steps);
+      REQUIRE(e.total_active_reward == 60.0f * static_cast<float>(e.success_steps));
+      REQUIRE(e.success_steps > 100 - e.first_success - 5);  // it stays once there
+      longest = std::max(longest, e.first_success);
     }
   }
-  MESSAGE("scripted policy: longest episode " << longest << " steps of 100");
+  MESSAGE("scripted policy: longest time to the target " << longest << " steps of 100");
   CHECK(longest < 50);
 }
 

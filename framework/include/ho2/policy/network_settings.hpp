@@ -41,6 +41,14 @@ inline constexpr SettingSpec kSpreadOptionMeans = {
     0.0,
     "start the K option means spread between action minimum and maximum (seed B.1)",
     nullptr};
+inline constexpr SettingSpec kTanhMean = {
+    "tanh_mean",
+    SettingType::Bool,
+    "true",
+    0.0,
+    0.0,
+    "squash every option mean into the action bounds, mid + half * tanh(x) (no effect without bounds)",
+    nullptr};
 inline constexpr SettingSpec kMultiTaskHeads = {
     "multi_task_heads",
     SettingType::Bool,

@@ -37,6 +37,10 @@ struct OptionNetworkConfig {
   double init_scale = 0.3;
   double min_scale = 1e-4;
   bool spread_option_means = true;
+  // Means squashed into the action bounds: mid + half * tanh(x) per dimension. An
+  // unbounded mean drifts past the bounds, where the simulator clips and the
+  // critic's tanh(a) saturates, so Q no longer tells actions apart there.
+  bool tanh_mean = true;
   bool multi_task_heads = false;
   // Observation groups each part sees; empty = every group.
   std::vector<std::string> option_groups, controller_groups, termination_groups;
@@ -95,6 +99,9 @@ class OptionNetwork {
   // Options: one joint mean and scale layer without head layers, else one head per option.
   std::optional<BasicLinear<T>> mean_, scale_;
   std::vector<BasicMlp<T>> option_heads_;
+  // With tanh_mean on a bounded action space: half range and midpoint per mean
+  // column (1 x K*A); empty otherwise.
+  MatrixT<T> mean_half_, mean_mid_;
   LogitPart controller_, termination_;
   // Per-forward scratch (kept to avoid allocations).
   std::vector<BasicVar<T>> features_;

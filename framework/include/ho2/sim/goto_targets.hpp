@@ -12,7 +12,13 @@
 // Every step reports the reward of all 3 tasks (seed B.2: every transition stores
 // the rewards of every task): reward[i] = 60 while a body point lies inside the
 // axis-aligned square of half side `target_half_size` around target i, else 0.
-// The episode of task k terminates with success when target k is reached.
+// A step inside target k is a success of task k, but no step ever terminates the
+// episode: it runs to the time limit and keeps paying +60 per step inside the
+// square. Termination must not depend on the task, because every transition is
+// learned for every task (seed B.2: rewards "for all possible tasks ...
+// independent of the generating policy"): had reaching target k ended the episode,
+// the replayed copy for task j != k would see a terminal state where task j goes
+// on, and a +60 without the end that task j's own episodes have.
 //
 // Observation layout shared by every backend, groups in this order:
 //   "proprio"  the body's own state (backend-defined size)
@@ -128,7 +134,7 @@ bool inside_target_square(const PlanarPoint& target, double half_size, const Pla
 
 // Writes the sparse multi-task reward (kGotoNumTargets floats): 60 for every target
 // whose square contains at least one of `body_points`, else 0. Returns whether the
-// target of `active_task` is reached (success: the episode terminates).
+// target of `active_task` is reached (success of this step).
 bool write_goto_rewards(const GotoTargetsLayout& layout, double target_half_size,
                         std::span<const PlanarPoint> body_points, int active_task, std::span<float> rewards);
 
