@@ -12,9 +12,6 @@
 namespace ho2::mujoco {
 namespace {
 
-// Control step 0.05 s (timestep 0.01 s in the models); 400 steps = 20 s.
-constexpr int kFrameSkip = 5;
-constexpr int kMaxEpisodeSteps = 400;
 // Legit joint speeds stay well below this (rad/s, m/s); beyond it the state is a blow-up.
 constexpr double kMaxSpeed = 200.0;
 
@@ -27,7 +24,8 @@ constexpr const char* kTargets[] = {"target_0", "target_1", "target_2"};
 class GotoTargets final : public MujocoTask {
  public:
   GotoTargets(const Settings& settings, const GotoBody& body)
-      : MujocoTask(settings, {body.model_file, kFrameSkip, kMaxEpisodeSteps, kMaxSpeed}),
+      : MujocoTask(settings, {body.model_file, static_cast<int>(settings.get_int("substeps")),
+                              static_cast<int>(settings.get_int("max_episode_steps")), kMaxSpeed}),
         geometry_(goto_targets_settings_from(settings)),
         proprio_size_(body.proprio_size),
         root_(body.root) {

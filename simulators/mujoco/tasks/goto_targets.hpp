@@ -17,8 +17,13 @@ namespace ho2::mujoco {
 // The room suits the ant's and quad's size (their legs span about 1.6 m).
 inline constexpr GotoTargetsDefaults kMujocoGotoDefaults{"4.0", "0.5", "2.0", "0.5"};
 
-inline constexpr std::array<SettingSpec, 1> kGotoBodySetting = {{
+inline constexpr std::array<SettingSpec, 3> kGotoBodySetting = {{
     {"body", SettingType::String, "\"ball\"", 0, 0, "goto_targets: the body that moves", "ball|ant|quad"},
+    {"substeps", SettingType::Int, "5", 1, 1000,
+     "goto_targets: physics steps of 0.01 s per control step, MuJoCo's frame skip (5: 0.05 s; named as in bullet)",
+     nullptr},
+    {"max_episode_steps", SettingType::Int, "400", 1, 1e6, "goto_targets: time limit in control steps (truncates)",
+     nullptr},
 }};
 
 inline constexpr auto kGotoTargetsSettings =

@@ -286,3 +286,22 @@ TEST_CASE("a physics blow-up truncates with blew_up, reports finite values and a
   std::filesystem::current_path(cwd);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("substeps sets the control step and max_episode_steps the time limit") {
+  // One control step of 20 substeps is the same physics as 4 steps of 5 substeps
+  // under the same action, so the observations agree exactly.
+  auto coarse = make_goto("ball", {"substeps=20", "max_episode_steps=7"});
+  auto fine = make_goto("ball");
+  CHECK(coarse->spec().max_episode_steps == 7);
+  Episode ec(*coarse), ef(*fine);
+  coarse->reset(5, 1, ec.obs);
+  fine->reset(5, 1, ef.obs);
+  const std::vector<float> action = {0.3f, 1.0f};
+  for (int t = 0; t < 7; ++t) {
+    const auto rc = coarse->step(action, ec.obs, ec.rewards);
+    ho2::StepResult rf;
+    for (int k = 0; k < 4; ++k) rf = fine->step(action, ef.obs, ef.rewards);
+    REQUIRE(ec.obs == ef.obs);
+    CHECK(rc.truncated == (t == 6));
+  }
+}
