@@ -82,7 +82,10 @@ std::vector<Task> tasks() {
     for (const char* body : {"ball", "ant"})
       out.push_back({std::string(plugin) + "_goto_targets_" + body,
                      {std::string("simulator.plugin=") + plugin, "simulator.task=goto_targets",
-                      std::string("simulator.body=") + body}});
+                      std::string("simulator.body=") + body,
+                      // the seed's 0.05 s control step, not the quickstart's 0.2 s: the
+                      // cheaper the physics step, the harder the 70% target
+                      "simulator.substeps=5"}});
   for (const char* task : {"hopper", "walker2d", "halfcheetah", "ant"}) {
     Task t{std::string("mujoco_") + task, {"simulator.plugin=mujoco", std::string("simulator.task=") + task}};
     t.overrides.insert(t.overrides.end(), gym_groups.begin(), gym_groups.end());
