@@ -5,14 +5,14 @@
 // be far below it, so the rate is learned rather than given by an easy task.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "ho2/experiment_config.hpp"
 #include "ho2/runtime/trainer.hpp"
+#include "metrics_csv.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,23 +23,14 @@ constexpr double kFirstEvalBelow = 0.5;  // at the first evaluation
 
 // The eval_success_mean column of metrics.csv, rows that hold an evaluation.
 std::vector<double> eval_success(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
-  std::size_t column = header.size();
-  for (std::size_t i = 0; i < header.size(); ++i)
-    if (header[i] == "eval_success_mean") column = i;
+  const std::vector<std::vector<std::string>> table = ho2_test::read_csv(csv);
+  REQUIRE(!table.empty());
+  const std::vector<std::string>& header = table.front();
+  const auto column = static_cast<std::size_t>(std::find(header.begin(), header.end(), "eval_success_mean") - header.begin());
   REQUIRE(column < header.size());
   std::vector<double> out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (column < cells.size() && !cells[column].empty()) out.push_back(std::stod(cells[column]));
-  }
+  for (std::size_t r = 1; r < table.size(); ++r)
+    if (column < table[r].size() && !table[r][column].empty()) out.push_back(std::stod(table[r][column]));
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "ho2/experiment_config.hpp"
 #include "ho2/runtime/checkpoint.hpp"
 #include "ho2/runtime/trainer.hpp"
+#include "metrics_csv.hpp"
 
 namespace fs = std::filesystem;
 using namespace ho2;
@@ -30,20 +31,14 @@ fs::path fresh_dir(const std::string& name) {
 
 // metrics.csv without the wall-clock columns (the only ones allowed to differ).
 std::vector<std::vector<std::string>> learning_rows(const fs::path& csv) {
-  std::ifstream in(csv);
+  const std::vector<std::vector<std::string>> table = ho2_test::read_csv(csv);
   std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> header;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (header.empty()) {
-      header = cells;
-      continue;
-    }
+  if (table.empty()) return rows;
+  const std::vector<std::string>& header = table.front();
+  for (std::size_t r = 1; r < table.size(); ++r) {
     std::vector<std::string> kept;
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      if (header[i] != "wall_s" && header[i].find("_per_s") == std::string::npos) kept.push_back(cells[i]);
+    for (std::size_t i = 0; i < table[r].size(); ++i)
+      if (header[i] != "wall_s" && header[i].find("_per_s") == std::string::npos) kept.push_back(table[r][i]);
     rows.push_back(kept);
   }
   return rows;
