@@ -129,11 +129,17 @@ Result measure(const std::string& algo, int T, int threads) {
   const ho2::SegmentBatch batch = random_batch(env, T, K, 3);
 
   for (int i = 0; i < 2; ++i) optimizer.step(batch);  // warm-up: tapes and buffers reach their size
-  const int steps = T == 1 ? 20 : 5;
+  // At least 5 steps and 3 seconds: a fraction of a second of steps is at the mercy
+  // of one scheduler hiccup.
+  int steps = 0;
+  double seconds = 0;
   const auto start = Clock::now();
   const double cpu_start = process_cpu_seconds();
-  for (int i = 0; i < steps; ++i) optimizer.step(batch);
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  while (steps < 5 || seconds < 3.0) {
+    optimizer.step(batch);
+    ++steps;
+    seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  }
   const double cpu_seconds = process_cpu_seconds() - cpu_start;
 
   const double R = static_cast<double>(T) * kBatch, R1 = R + kBatch;

@@ -116,7 +116,7 @@ class Learner:
         self.dual_adam.step()
 
 
-def measure(threads, steps=20):
+def measure(threads, min_steps=5, min_seconds=3.0):
     torch.set_num_threads(threads)
     learner = Learner()
     g = torch.Generator().manual_seed(3)
@@ -125,10 +125,13 @@ def measure(threads, steps=20):
     reward, discount = torch.rand(BATCH, generator=g), torch.ones(BATCH)
     for _ in range(2):  # warm-up
         learner.step(obs, action, reward, next_obs, discount)
-    start = time.perf_counter()
-    for _ in range(steps):
+    # At least 5 steps and 3 seconds, as bench_learner measures.
+    steps, seconds, start = 0, 0.0, time.perf_counter()
+    while steps < min_steps or seconds < min_seconds:
         learner.step(obs, action, reward, next_obs, discount)
-    return steps / (time.perf_counter() - start)
+        steps += 1
+        seconds = time.perf_counter() - start
+    return steps / seconds
 
 
 if __name__ == "__main__":

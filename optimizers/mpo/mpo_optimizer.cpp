@@ -12,8 +12,10 @@
 #include "critic_targets.hpp"
 #include "dual_variables.hpp"
 #include "ho2/ad/grad_clip.hpp"
+#include "ho2/ad/parallel.hpp"
 #include "ho2/ad/serialization.hpp"
 #include "ho2/policy/option_math.hpp"
+#include "ho2/threads.hpp"
 #include "temperature.hpp"
 #include "trust_region.hpp"
 
@@ -110,7 +112,6 @@ MpoOptimizer::MpoOptimizer(const Settings& settings, const OptimizerContext& con
   critic_adam_ = std::make_unique<Adam>(critic_params_, AdamOptions{config_.critic_learning_rate});
   dual_adam_ = std::make_unique<Adam>(duals_, AdamOptions{config_.dual_learning_rate});
   target_tape_.set_requires_grad(false);
-  sample_tape_.set_requires_grad(false);
   temperature_grad_.assign(static_cast<std::size_t>(num_tasks_), 0.0);
   penalty_grad_.assign(static_cast<std::size_t>(num_tasks_), 0.0);
 }
@@ -121,9 +122,18 @@ Metrics MpoOptimizer::step(const SegmentBatch& batch) {
   prepare_rows(batch);
   run_target_policy();
   StepMetrics metrics;
-  update_critic(metrics);
-  temperature_and_weights(metrics);
-  update_policy(metrics);
+  // The critic's regression and the E/M-steps read only the target pass and their
+  // own parameters (each writes its own metrics), so with two or more kernel
+  // threads they run side by side, each single-threaded: one fork/join for both
+  // instead of one per op of two small (B-row) networks.
+  detail::parallel_items(2, std::min(num_threads(), 2), [&](int part, int) {
+    if (part == 0) {
+      update_critic(metrics);
+    } else {
+      temperature_and_weights(metrics);
+      update_policy(metrics);
+    }
+  });
   update_duals();
   metrics.dual_mean = single(duals_.get(mpo::DualIndex::kMean));
   metrics.dual_cov = single(duals_.get(mpo::DualIndex::kCov));
@@ -180,55 +190,70 @@ void MpoOptimizer::run_target_policy() {
     target_termination_logits_ = target_tape_.value(*out.termination_logits).topRows(R);
   else
     target_termination_logits_.reset();
-  sample_target(mean, stddev, la);
-  evaluate_target_critic();
+  sample_and_evaluate(mean, stddev, la);
   compute_critic_targets(mean, stddev);
 }
 
-// E-step samples (seed C.1): o_j ~ alpha_t, a_j ~ pi_L_target(. | s_t, o_j) for every
-// state of the T + 1 steps, stored sample-major: sample s = j * R1 + r.
-void MpoOptimizer::sample_target(const Matrix& mean, const Matrix& stddev, const Matrix& log_alpha) {
+// Draw j of every state into samples j * R1 .. (j + 1) * R1 - 1.
+void MpoOptimizer::sample_block(int j, const Matrix& mean, const Matrix& stddev, Rng& rng) {
   const int R1 = static_cast<int>(mean.rows());
-  const int N = config_.action_samples, K = num_options_;
-  const int A = context_.env->action_size;
-  const auto S = static_cast<std::size_t>(N) * R1;
-  sample_option_.resize(S);
-  sample_task_.resize(S);
-  sample_action_.resize(static_cast<Eigen::Index>(S), A);
-  option_probs_.resize(static_cast<std::size_t>(K));
+  const int K = num_options_, A = context_.env->action_size;
   for (int r = 0; r < R1; ++r) {
-    for (int k = 0; k < K; ++k) option_probs_[static_cast<std::size_t>(k)] = std::exp(static_cast<double>(log_alpha(r, k)));
-    for (int j = 0; j < N; ++j) {
-      const std::size_t s = static_cast<std::size_t>(j) * R1 + r;
-      const int o = K == 1 ? 0 : rng_.categorical(std::span<const double>(option_probs_));
-      sample_option_[s] = o;
-      sample_task_[s] = rows_.task[static_cast<std::size_t>(r)];
-      for (int a = 0; a < A; ++a)
-        sample_action_(static_cast<Eigen::Index>(s), a) =
-            mean(r, o * A + a) + stddev(r, o * A + a) * static_cast<float>(rng_.normal());
-    }
+    const std::size_t s = static_cast<std::size_t>(j) * R1 + r;
+    const int o = K == 1 ? 0 : rng.categorical(std::span<const float>(alpha_.row(r).data(), static_cast<std::size_t>(K)));
+    sample_option_[s] = o;
+    sample_task_[s] = rows_.task[static_cast<std::size_t>(r)];
+    for (int a = 0; a < A; ++a)
+      sample_action_(static_cast<Eigen::Index>(s), a) =
+          mean(r, o * A + a) + stddev(r, o * A + a) * static_cast<float>(rng.normal());
   }
 }
 
-// Q_target of every sample; the per-state mean is the bootstrap value E_pi Q_target.
-// The samples are evaluated one draw j at a time: samples j * R1 .. (j + 1) * R1 - 1
-// belong to states 0 .. R1 - 1 in order, so each block reads the observations as
-// they are (no gather), and its R1-row activations stay in cache instead of
-// streaming N * R1-row matrices through memory. Every block has the same shape, so
-// the tape's buffers are reused without reallocation.
-void MpoOptimizer::evaluate_target_critic() {
+// Q_target of draw j's samples into column j of sample_q_.
+void MpoOptimizer::evaluate_block(int j, Tape& tape) {
   const int R1 = static_cast<int>(rows_.observations.rows());
+  tape.clear();
+  const auto first = static_cast<std::size_t>(j) * R1;
+  const Var q = (*target_critic_)(tape.constant(rows_.observations),
+                                  tape.constant_expr(sample_action_.middleRows(static_cast<Eigen::Index>(first), R1)),
+                                  std::span<const int>(sample_option_).subspan(first, static_cast<std::size_t>(R1)),
+                                  std::span<const int>(sample_task_).subspan(first, static_cast<std::size_t>(R1)));
+  sample_q_.col(j) = tape.value(q).col(0);
+}
+
+// E-step samples (seed C.1) and their target Q: o_j ~ alpha_t,
+// a_j ~ pi_L_target(. | s_t, o_j) for every state of the T + 1 steps, stored
+// sample-major (sample s = j * R1 + r), then Q_target of every sample; the
+// per-state mean is the bootstrap value E_pi Q_target.
+//
+// The work goes one draw j at a time: block j's samples belong to states
+// 0 .. R1 - 1 in order, so it reads the observations as they are (no gather), and
+// its R1-row activations stay in cache instead of streaming N * R1-row matrices
+// through memory; every block has the same shape, so a tape's buffers are reused
+// without reallocation. The blocks are independent: with several kernel threads
+// each thread takes whole blocks on a tape of its own (one fork/join per step
+// instead of one per op, single-threaded products). Block j draws from its own
+// stream of this step's key, so the samples do not depend on the thread count.
+void MpoOptimizer::sample_and_evaluate(const Matrix& mean, const Matrix& stddev, const Matrix& log_alpha) {
+  const int R1 = static_cast<int>(mean.rows());
   const int N = config_.action_samples;
-  sample_q_.resize(R1, N);
-  for (int j = 0; j < N; ++j) {
-    sample_tape_.clear();
-    const auto first = static_cast<std::size_t>(j) * R1;
-    const Var q = (*target_critic_)(sample_tape_.constant(rows_.observations),
-                                    sample_tape_.constant_expr(sample_action_.middleRows(static_cast<Eigen::Index>(first), R1)),
-                                    std::span<const int>(sample_option_).subspan(first, static_cast<std::size_t>(R1)),
-                                    std::span<const int>(sample_task_).subspan(first, static_cast<std::size_t>(R1)));
-    sample_q_.col(j) = sample_tape_.value(q).col(0);
+  const auto S = static_cast<std::size_t>(N) * R1;
+  sample_option_.resize(S);
+  sample_task_.resize(S);
+  sample_action_.resize(static_cast<Eigen::Index>(S), context_.env->action_size);
+  alpha_ = log_alpha.array().exp();
+  const Rng step_streams(rng_.next());
+  const int workers = std::clamp(num_threads(), 1, N);
+  while (static_cast<int>(sample_tapes_.size()) < workers) {
+    sample_tapes_.push_back(std::make_unique<Tape>());
+    sample_tapes_.back()->set_requires_grad(false);
   }
+  sample_q_.resize(R1, N);
+  detail::parallel_items(N, workers, [&](int j, int worker) {
+    Rng rng = step_streams.split(static_cast<std::uint64_t>(j));
+    sample_block(j, mean, stddev, rng);
+    evaluate_block(j, *sample_tapes_[static_cast<std::size_t>(worker)]);
+  });
   state_value_.resize(static_cast<std::size_t>(R1));
   for (int r = 0; r < R1; ++r) state_value_[static_cast<std::size_t>(r)] = sample_q_.row(r).mean();
 

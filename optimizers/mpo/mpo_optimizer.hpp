@@ -45,8 +45,9 @@ class MpoOptimizer final : public Optimizer {
 
   void prepare_rows(const SegmentBatch& batch);
   void run_target_policy();
-  void sample_target(const Matrix& mean, const Matrix& stddev, const Matrix& log_alpha);
-  void evaluate_target_critic();
+  void sample_and_evaluate(const Matrix& mean, const Matrix& stddev, const Matrix& log_alpha);
+  void sample_block(int j, const Matrix& mean, const Matrix& stddev, Rng& rng);
+  void evaluate_block(int j, Tape& tape);
   void compute_critic_targets(const Matrix& mean, const Matrix& stddev);
   void update_critic(StepMetrics& metrics);
   void temperature_and_weights(StepMetrics& metrics);
@@ -74,7 +75,7 @@ class MpoOptimizer final : public Optimizer {
   // Tapes and buffers reused by every step (clear() keeps their memory). R = T*B
   // transition rows, R1 = (T+1)*B observation rows, N samples per state.
   Tape target_tape_;  // no-grad: target policy, target posterior (kept for the step)
-  Tape sample_tape_;  // no-grad: target critic on one block of E-step samples
+  std::vector<std::unique_ptr<Tape>> sample_tapes_;  // no-grad, one per worker: target critic on E-step sample blocks
   Tape critic_tape_;
   Tape policy_tape_;
   mpo::LearnerRows rows_;
@@ -83,7 +84,7 @@ class MpoOptimizer final : public Optimizer {
   std::vector<int> padded_options_;   // R1
   Matrix target_mean_, target_stddev_, target_log_alpha_;  // first R rows of the target pass
   std::optional<Matrix> target_termination_logits_;
-  std::vector<double> option_probs_;  // K scratch
+  Matrix alpha_;                      // R1 x K: the target posterior's probabilities
   std::vector<int> sample_option_;    // N*R1
   std::vector<int> sample_task_;      // N*R1
   Matrix sample_action_;              // N*R1 x A

@@ -20,15 +20,13 @@ BasicOptionCritic<T>::BasicOptionCritic(BasicParameterSet<T>& params, const Crit
 
 template <class T>
 BasicVar<T> BasicOptionCritic<T>::operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
-                                             std::span<const int> task) {
+                                             std::span<const int> task) const {
   BasicTape<T>& tape = *observation.tape;
   const Eigen::Index rows = observation.rows();
   if (static_cast<Eigen::Index>(option.size()) != rows || static_cast<Eigen::Index>(task.size()) != rows)
     throw std::invalid_argument("mpo critic: one option and one task per row needed");
-  one_hot_.setZero(rows, num_options_);
-  for (Eigen::Index r = 0; r < rows; ++r) one_hot_(r, option[static_cast<std::size_t>(r)]) = T(1);
   // tanh bounds the action input whatever the policy sampled (seed Table 3).
-  BasicVar<T> x = torso_(concat_cols({observation, tanh(action), tape.constant(one_hot_)}));
+  BasicVar<T> x = torso_(concat_cols({observation, tanh(action), one_hot(tape, option, num_options_)}));
   for (std::size_t i = 0; i + 1 < heads_.size(); ++i) x = elu(heads_[i](x, task));
   return heads_.back()(x, task);
 }

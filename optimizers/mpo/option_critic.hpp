@@ -27,15 +27,15 @@ class BasicOptionCritic {
   BasicOptionCritic(BasicParameterSet<T>& params, const CriticShape& shape, Rng& rng);
 
   // Q of R rows: observation R x obs_size, action R x A, option[r] in [0, K),
-  // task[r] in [0, num_tasks). Returns R x 1.
+  // task[r] in [0, num_tasks). Returns R x 1. Const and free of scratch state, so
+  // threads may evaluate one critic on tapes of their own at the same time.
   BasicVar<T> operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
-                         std::span<const int> task);
+                         std::span<const int> task) const;
 
  private:
   int num_options_;
   BasicMlp<T> torso_;
   std::vector<BasicMultiHeadLinear<T>> heads_;  // hidden head layers, then the output
-  MatrixT<T> one_hot_;                           // reused scratch for the option input
 };
 
 using OptionCritic = BasicOptionCritic<float>;

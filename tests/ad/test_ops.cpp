@@ -87,17 +87,28 @@ TEST_CASE("broadcasting binary ops: values and shape errors") {
   CHECK_THROWS_AS(tape.constant(a) + tape.constant(MatrixD::Ones(3, 3)), std::invalid_argument);
 }
 
-TEST_CASE("matmul, add_bias, transpose: gradients") {
+TEST_CASE("matmul, add_bias, linear, transpose: gradients") {
   Rng rng(10);
   for (auto [m, k, n] : std::vector<std::tuple<int, int, int>>{{1, 1, 1}, {1, 4, 3}, {5, 1, 2}, {4, 3, 1}, {3, 5, 4}}) {
     check_gradients("matmul", {random_matrix(rng, m, k), random_matrix(rng, k, n)},
                     [](TapeD&, Inputs v) { return matmul(v[0], v[1]); });
     check_gradients("add_bias", {random_matrix(rng, m, n), random_matrix(rng, 1, n)},
                     [](TapeD&, Inputs v) { return add_bias(v[0], v[1]); });
+    check_gradients("linear", {random_matrix(rng, m, k), random_matrix(rng, k, n), random_matrix(rng, 1, n)},
+                    [](TapeD&, Inputs v) { return linear(v[0], v[1], v[2]); });
     check_gradients("transpose", {random_matrix(rng, m, n)}, [](TapeD&, Inputs v) { return transpose(v[0]); });
+    // The fused layer is the product plus the bias, to rounding.
+    const MatrixD x = random_matrix(rng, m, k), w = random_matrix(rng, k, n), b = random_matrix(rng, 1, n);
+    TapeD t;
+    const MatrixD fused = t.value(linear(t.constant(x), t.constant(w), t.constant(b)));
+    CHECK((fused - ((x * w).rowwise() + b.row(0))).cwiseAbs().maxCoeff() < 1e-12);
   }
   TapeD tape;
   CHECK_THROWS_AS(matmul(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
+  CHECK_THROWS_AS(linear(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(1, 3))),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(linear(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(3, 2)), tape.constant(MatrixD::Ones(1, 3))),
+                  std::invalid_argument);
   CHECK_THROWS_AS(add_bias(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
 }
 
@@ -169,6 +180,16 @@ TEST_CASE("layer_norm: gradients and normalisation") {
     CHECK(y.row(i).mean() == doctest::Approx(0.0).epsilon(1e-9));
     CHECK(y.row(i).squaredNorm() / 8 == doctest::Approx(1.0));
   }
+  // The no-grad path (no xhat kept) gives the values of the recording one.
+  ParameterD gain{"gain", random_matrix(rng, 1, 8), MatrixD::Zero(1, 8)};
+  const MatrixD bias = random_matrix(rng, 1, 8);
+  TapeD no_grad;
+  no_grad.set_requires_grad(false);
+  const VarD recorded_var = layer_norm(tape.constant(x), tape.param(gain), tape.constant(bias));
+  REQUIRE(tape.requires_grad(recorded_var));
+  const MatrixD recorded = tape.value(recorded_var);
+  const MatrixD plain = no_grad.value(layer_norm(no_grad.constant(x), no_grad.param(gain), no_grad.constant(bias)));
+  CHECK((recorded - plain).cwiseAbs().maxCoeff() < 1e-12);
 }
 
 TEST_CASE("layout ops: gradients") {
@@ -209,6 +230,10 @@ TEST_CASE("layout ops: values") {
   const std::vector<int> bad{7};
   CHECK_THROWS_AS(gather_rows(v, bad), std::invalid_argument);
   CHECK(!tape.requires_grad(stop_gradient(v)));
+  const std::vector<int> labels{2, 0, 2};
+  const MatrixD oh = tape.value(one_hot(tape, std::span<const int>(labels), 3));
+  CHECK(oh == (MatrixD(3, 3) << 0, 0, 1, 1, 0, 0, 0, 0, 1).finished());
+  CHECK_THROWS_AS(one_hot(tape, std::span<const int>(labels), 2), std::invalid_argument);
 }
 
 TEST_CASE("stop_gradient: d/dx sum(x * sg(x)) = x") {
@@ -231,6 +256,10 @@ TEST_CASE("multi_head_linear: gradients and per-row head selection") {
   check_gradients("multi_head_linear one head",
                   {random_matrix(rng, 2, in), random_matrix(rng, heads * in, out), random_matrix(rng, heads, out)},
                   [&](TapeD&, Inputs v) { return multi_head_linear(v[0], v[1], v[2], one_head); });
+  const std::vector<int> in_blocks{0, 0, 1, 2, 2};  // rows already grouped: the in-place path
+  check_gradients("multi_head_linear grouped rows",
+                  {random_matrix(rng, 5, in), random_matrix(rng, heads * in, out), random_matrix(rng, heads, out)},
+                  [&](TapeD&, Inputs v) { return multi_head_linear(v[0], v[1], v[2], in_blocks); });
   TapeD tape;
   const MatrixD x = random_matrix(rng, 5, in), w = random_matrix(rng, heads * in, out), b = random_matrix(rng, heads, out);
   const MatrixD y = tape.value(multi_head_linear(tape.constant(x), tape.constant(w), tape.constant(b), head));
@@ -238,6 +267,11 @@ TEST_CASE("multi_head_linear: gradients and per-row head selection") {
     const int h = head[static_cast<std::size_t>(r)];
     const MatrixD expect = x.row(r) * w.middleRows(h * in, in) + b.row(h);
     CHECK((y.row(r) - expect).norm() < 1e-12);
+  }
+  const MatrixD yg = tape.value(multi_head_linear(tape.constant(x), tape.constant(w), tape.constant(b), in_blocks));
+  for (int r = 0; r < 5; ++r) {
+    const int h = in_blocks[static_cast<std::size_t>(r)];
+    CHECK((yg.row(r) - (x.row(r) * w.middleRows(h * in, in) + b.row(h))).norm() < 1e-12);
   }
 }
 

@@ -35,7 +35,7 @@ BasicLinear<T>::BasicLinear(BasicParameterSet<T>& params, const std::string& nam
 template <class T>
 BasicVar<T> BasicLinear<T>::operator()(BasicVar<T> x) const {
   BasicTape<T>& tape = *x.tape;
-  return add_bias(matmul(x, tape.param(*weight_)), tape.param(*bias_));
+  return linear(x, tape.param(*weight_), tape.param(*bias_));
 }
 
 template <class T>

@@ -47,9 +47,23 @@ BasicVar<T> layer_norm(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, Scalar
     throw std::invalid_argument("ad: layer_norm: gain and bias must be 1 x cols(x)");
   detail::Node<T>& n = tape.push_node(&layer_norm_backward<T>, {x.id, gain.id, bias.id});
   n.value.resize(xv.rows(), xv.cols());
+  const T inv_cols = T(1) / static_cast<T>(xv.cols());
+  const auto g_row = gv.row(0).array();
+  const auto b_row = bv.row(0).array();
+  if (!n.requires_grad) {
+    // No backward (target networks, actors): one write pass, no xhat kept.
+    detail::parallel_rows(xv.rows(), xv.cols(), [&](Index s, Index c) {
+      for (Index i = s; i < s + c; ++i) {
+        const auto row = xv.row(i).array();
+        const T mu = row.sum() * inv_cols;
+        const T rstd = T(1) / std::sqrt((row - mu).square().sum() * inv_cols + eps);
+        n.value.row(i).array() = (row - mu) * (rstd * g_row) + b_row;
+      }
+    });
+    return tape.last();
+  }
   n.aux.resize(xv.rows(), xv.cols());  // xhat
   n.aux2.resize(xv.rows(), 1);         // 1 / sqrt(var + eps)
-  const T inv_cols = T(1) / static_cast<T>(xv.cols());
   detail::parallel_rows(xv.rows(), xv.cols(), [&](Index s, Index c) {
     for (Index i = s; i < s + c; ++i) {
       const T mu = xv.row(i).sum() * inv_cols;
@@ -58,7 +72,7 @@ BasicVar<T> layer_norm(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, Scalar
       const T rstd = T(1) / std::sqrt(var + eps);
       n.aux2(i, 0) = rstd;
       n.aux.row(i) *= rstd;
-      n.value.row(i).array() = n.aux.row(i).array() * gv.row(0).array() + bv.row(0).array();
+      n.value.row(i).array() = n.aux.row(i).array() * g_row + b_row;
     }
   });
   return tape.last();

@@ -187,6 +187,16 @@ BasicVar<T> stop_gradient(BasicVar<T> x) {
   return x.tape->constant(x.tape->value(x));
 }
 
+template <class T>
+BasicVar<T> one_hot(BasicTape<T>& tape, std::span<const int> index, int classes) {
+  for (int i : index)
+    if (i < 0 || i >= classes) throw std::invalid_argument("ad: one_hot: index out of range");
+  detail::Node<T>& n = tape.push_node(nullptr, {});
+  n.value.setZero(static_cast<Eigen::Index>(index.size()), classes);
+  for (std::size_t r = 0; r < index.size(); ++r) n.value(static_cast<Eigen::Index>(r), index[r]) = T(1);
+  return tape.last();
+}
+
 #define HO2_INSTANTIATE(T)                                                      \
   template BasicVar<T> concat_cols(const std::vector<BasicVar<T>>&);            \
   template BasicVar<T> concat_cols(std::initializer_list<BasicVar<T>>);         \
@@ -199,7 +209,8 @@ BasicVar<T> stop_gradient(BasicVar<T> x) {
   template BasicVar<T> reshape(BasicVar<T>, int, int);                          \
   template BasicVar<T> gather_rows(BasicVar<T>, std::span<const int>);          \
   template BasicVar<T> gather_entries(BasicVar<T>, std::span<const int>);       \
-  template BasicVar<T> stop_gradient(BasicVar<T>);
+  template BasicVar<T> stop_gradient(BasicVar<T>);                              \
+  template BasicVar<T> one_hot(BasicTape<T>&, std::span<const int>, int);
 HO2_INSTANTIATE(float)
 HO2_INSTANTIATE(double)
 #undef HO2_INSTANTIATE

@@ -1,4 +1,4 @@
-// Matrix product, bias add and transpose: the dense-layer kernels. Products go
+// Matrix product, bias add, the fused dense layer and transpose. Products go
 // through Eigen's (OpenMP-threaded) GEMM with .noalias() so no temporaries appear.
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"
@@ -26,6 +26,16 @@ void add_bias_backward(BasicTape<T>& tape, int id) {
       gx.middleRows(s, c) += n.grad.middleRows(s, c);
     });
   }
+  if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.grad.colwise().sum();
+}
+
+// Gradients of y = x W + b: dx = g W^T, dW = x^T g, db = column sums of g.
+template <class T>
+void linear_backward(BasicTape<T>& tape, int id) {
+  const detail::Node<T>& n = tape.node(id);
+  const int x = n.inputs[0], w = n.inputs[1], b = n.inputs[2];
+  if (tape.node(x).requires_grad) tape.grad_buffer(x).noalias() += n.grad * tape.value(w).transpose();
+  if (tape.node(w).requires_grad) tape.grad_buffer(w).noalias() += tape.value(x).transpose() * n.grad;
   if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.grad.colwise().sum();
 }
 
@@ -66,6 +76,26 @@ BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b) {
 }
 
 template <class T>
+BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b) {
+  BasicTape<T>& tape = *x.tape;
+  if (w.tape != x.tape || b.tape != x.tape) throw std::invalid_argument("ad: linear: Vars on different tapes");
+  const MatrixT<T>& xv = tape.value(x.id);
+  const MatrixT<T>& wv = tape.value(w.id);
+  const MatrixT<T>& bv = tape.value(b.id);
+  if (xv.cols() != wv.rows()) throw std::invalid_argument("ad: linear: inner dimensions differ");
+  if (bv.rows() != 1 || bv.cols() != wv.cols()) throw std::invalid_argument("ad: linear: bias must be 1 x cols(w)");
+  detail::Node<T>& n = tape.push_node(&linear_backward<T>, {x.id, w.id, b.id});
+  n.value.resize(xv.rows(), wv.cols());
+  // The product accumulates onto the broadcast bias: one pass over the output
+  // instead of Eigen's zero fill plus a separate bias pass.
+  detail::parallel_rows(xv.rows(), wv.cols(), [&](Eigen::Index s, Eigen::Index c) {
+    n.value.middleRows(s, c).rowwise() = bv.row(0);
+  });
+  n.value.noalias() += xv * wv;
+  return tape.last();
+}
+
+template <class T>
 BasicVar<T> transpose(BasicVar<T> x) {
   BasicTape<T>& tape = *x.tape;
   detail::Node<T>& n = tape.push_node(&transpose_backward<T>, {x.id});
@@ -76,6 +106,7 @@ BasicVar<T> transpose(BasicVar<T> x) {
 #define HO2_INSTANTIATE(T)                                   \
   template BasicVar<T> matmul(BasicVar<T>, BasicVar<T>);     \
   template BasicVar<T> add_bias(BasicVar<T>, BasicVar<T>);   \
+  template BasicVar<T> linear(BasicVar<T>, BasicVar<T>, BasicVar<T>); \
   template BasicVar<T> transpose(BasicVar<T>);
 HO2_INSTANTIATE(float)
 HO2_INSTANTIATE(double)

@@ -11,32 +11,42 @@ namespace {
 using Eigen::Index;
 
 // Node data: index = rows in head-grouped order, index2 = H + 1 group offsets,
-// aux = x rows in grouped order (kept for dW), i0 = input width. Scratch of constant
-// shape: aux3 = outputs (forward) or output gradients (backward) in grouped order,
-// aux2 = dx in grouped order.
+// i0 = input width, i1 = 1 when the rows already come grouped (index is the
+// identity: one head, or task blocks laid out one after another), in which case x,
+// the outputs and the gradients are used in place. Otherwise aux = x rows in
+// grouped order (kept for dW), and scratch of constant shape: aux3 = outputs
+// (forward) or output gradients (backward) in grouped order, aux2 = dx in grouped
+// order.
 template <class T>
 void multi_head_backward(BasicTape<T>& tape, int id) {
   detail::Node<T>& n = tape.node(id);
   const int x = n.inputs[0], w = n.inputs[1], b = n.inputs[2];
+  const bool grouped = n.i1 != 0;
   const Index in = n.i0;
   const Index heads = static_cast<Index>(n.index2.size()) - 1;
-  // Gradient rows in grouped order (aux3), dx rows in grouped order (aux2).
-  n.aux3.resize(n.grad.rows(), n.grad.cols());
-  for (std::size_t k = 0; k < n.index.size(); ++k) n.aux3.row(static_cast<Index>(k)) = n.grad.row(n.index[k]);
-  n.aux2.resize(n.aux.rows(), n.aux.cols());
+  if (!grouped) {
+    n.aux3.resize(n.grad.rows(), n.grad.cols());
+    for (std::size_t k = 0; k < n.index.size(); ++k) n.aux3.row(static_cast<Index>(k)) = n.grad.row(n.index[k]);
+    n.aux2.resize(n.aux.rows(), n.aux.cols());
+  }
+  const MatrixT<T>& xs = grouped ? tape.value(x) : n.aux;
+  const MatrixT<T>& gys = grouped ? n.grad : n.aux3;
   const MatrixT<T>& wv = tape.value(w);
   for (Index h = 0; h < heads; ++h) {
     const Index begin = n.index2[static_cast<std::size_t>(h)];
     const Index count = n.index2[static_cast<std::size_t>(h) + 1] - begin;
     if (count == 0) continue;
-    const auto gy = n.aux3.middleRows(begin, count);
+    const auto gy = gys.middleRows(begin, count);
     if (tape.node(w).requires_grad)
-      tape.grad_buffer(w).middleRows(h * in, in).noalias() += n.aux.middleRows(begin, count).transpose() * gy;
+      tape.grad_buffer(w).middleRows(h * in, in).noalias() += xs.middleRows(begin, count).transpose() * gy;
     if (tape.node(b).requires_grad) tape.grad_buffer(b).row(h) += gy.colwise().sum();
-    if (tape.node(x).requires_grad)
+    if (!tape.node(x).requires_grad) continue;
+    if (grouped)
+      tape.grad_buffer(x).middleRows(begin, count).noalias() += gy * wv.middleRows(h * in, in).transpose();
+    else
       n.aux2.middleRows(begin, count).noalias() = gy * wv.middleRows(h * in, in).transpose();
   }
-  if (!tape.node(x).requires_grad) return;
+  if (grouped || !tape.node(x).requires_grad) return;
   MatrixT<T>& gx = tape.grad_buffer(x);
   for (std::size_t k = 0; k < n.index.size(); ++k) gx.row(n.index[k]) += n.aux2.row(static_cast<Index>(k));
 }
@@ -72,16 +82,25 @@ BasicVar<T> multi_head_linear(BasicVar<T> x, BasicVar<T> weight, BasicVar<T> bia
     for (std::size_t h = n.index2.size() - 1; h > 0; --h) n.index2[h] = n.index2[h - 1];
     n.index2[0] = 0;
   }
-  n.aux.resize(rows, in);
-  for (Index k = 0; k < rows; ++k) n.aux.row(k) = xv.row(n.index[static_cast<std::size_t>(k)]);
-  n.aux3.resize(rows, out);
+  bool grouped = true;
+  for (std::size_t k = 0; k < n.index.size() && grouped; ++k) grouped = n.index[k] == static_cast<int>(k);
+  n.i1 = grouped ? 1 : 0;
+  if (!grouped) {
+    n.aux.resize(rows, in);
+    for (Index k = 0; k < rows; ++k) n.aux.row(k) = xv.row(n.index[static_cast<std::size_t>(k)]);
+  }
+  const MatrixT<T>& xs = grouped ? xv : n.aux;
+  MatrixT<T>& ys = grouped ? n.value : n.aux3;
+  ys.resize(rows, out);
   for (Index h = 0; h < heads; ++h) {
     const Index begin = n.index2[static_cast<std::size_t>(h)];
     const Index count = n.index2[static_cast<std::size_t>(h) + 1] - begin;
     if (count == 0) continue;
-    n.aux3.middleRows(begin, count).noalias() = n.aux.middleRows(begin, count) * wv.middleRows(h * in, in);
-    n.aux3.middleRows(begin, count).rowwise() += bv.row(h);
+    // The product accumulates onto the broadcast bias (as in linear()).
+    ys.middleRows(begin, count).rowwise() = bv.row(h);
+    ys.middleRows(begin, count).noalias() += xs.middleRows(begin, count) * wv.middleRows(h * in, in);
   }
+  if (grouped) return tape.last();
   n.value.resize(rows, out);
   for (Index k = 0; k < rows; ++k) n.value.row(n.index[static_cast<std::size_t>(k)]) = n.aux3.row(k);
   return tape.last();

@@ -12,6 +12,7 @@
 #include "ho2/ad/adam.hpp"
 #include "ho2/ad/serialization.hpp"
 #include "ho2/conformance.hpp"
+#include "ho2/threads.hpp"
 #include "../dual_variables.hpp"
 #include "../temperature.hpp"
 #include "learner_fixture.hpp"
@@ -180,4 +181,25 @@ TEST_CASE("a resumed optimizer continues identically for several steps") {
   std::stringstream after;
   b.optimizer->save(after);
   CHECK(before.str() == after.str());
+}
+
+TEST_CASE("a step gives the same result with one kernel thread and with two") {
+  // With two threads the E-step sample blocks spread over the threads and the
+  // critic and policy updates run side by side; every block draws from its own
+  // stream, so nothing may depend on the thread count.
+  const ho2::EnvSpec env = mpo_test::two_task_env();
+  const ho2::SegmentBatch batch = mpo_test::random_batch(env, 3, 5, 3, 4);
+  std::vector<ho2::Metrics> runs;
+  for (int threads : {1, 2}) {
+    ho2::set_num_threads(threads);
+    mpo_test::MpoLearner l(env, {3, true, true}, kSmall, 11);
+    l.optimizer->step(batch);
+    runs.push_back(l.optimizer->step(batch));
+  }
+  ho2::set_num_threads(1);
+  REQUIRE(runs[0].size() == runs[1].size());
+  for (std::size_t k = 0; k < runs[0].size(); ++k) {
+    INFO(runs[0][k].first);
+    CHECK(runs[0][k].second == doctest::Approx(runs[1][k].second).epsilon(1e-5));
+  }
 }

@@ -25,6 +25,9 @@ using ScalarOf = std::type_identity_t<T>;  // non-deduced scalar argument: x * 2
 template <class T> BasicVar<T> matmul(BasicVar<T> a, BasicVar<T> b);
 // x (R x C) plus bias b (1 x C) on every row.
 template <class T> BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b);
+// The dense layer x W + b (x R x in, W in x out, b 1 x out) as one node: same
+// values and gradients as add_bias(matmul(x, W), b), one output pass fewer.
+template <class T> BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b);
 // Transpose.
 template <class T> BasicVar<T> transpose(BasicVar<T> x);
 
@@ -92,6 +95,8 @@ template <class T> BasicVar<T> gather_rows(BasicVar<T> x, std::span<const int> i
 template <class T> BasicVar<T> gather_entries(BasicVar<T> x, std::span<const int> index);
 // Same value, no gradient flows through (MPO weights, target quantities).
 template <class T> BasicVar<T> stop_gradient(BasicVar<T> x);
+// Constant index.size() x classes indicator rows: out(r, index[r]) = 1.
+template <class T> BasicVar<T> one_hot(BasicTape<T>& tape, std::span<const int> index, int classes);
 
 // ---- per-row multi-head linear layer ----
 // Row r uses head h = head[r]: out.row(r) = x.row(r) * W_h + bias.row(h), where

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <exception>
 
 namespace ho2::detail {
 
@@ -17,7 +18,7 @@ inline constexpr Eigen::Index kParallelMinEntries = Eigen::Index(1) << 15;
 template <class F>
 void parallel_rows(Eigen::Index rows, Eigen::Index cols, F&& f) {
   const int threads = Eigen::nbThreads();
-  if (threads <= 1 || rows < 2 || rows * cols < kParallelMinEntries) {
+  if (threads <= 1 || rows < 2 || rows * cols < kParallelMinEntries || omp_in_parallel()) {
     f(Eigen::Index(0), rows);
     return;
   }
@@ -29,6 +30,31 @@ void parallel_rows(Eigen::Index rows, Eigen::Index cols, F&& f) {
     const Eigen::Index count = std::min(chunk, rows - begin);
     if (count > 0) f(begin, count);
   }
+}
+
+// Calls f(item, worker) for every item in [0, count), the items split over
+// `workers` threads (worker in [0, workers): per-worker scratch such as a tape).
+// For independent pieces of work that each are a whole network pass: one fork/join
+// for all of them instead of one per op, and inside, Eigen's products and
+// parallel_rows stay single-threaded (Eigen does not nest inside an OpenMP region).
+// The first exception thrown by f is rethrown after every item has run.
+template <class F>
+void parallel_items(int count, int workers, F&& f) {
+  std::exception_ptr error;
+  if (workers <= 1 || count < 2) {
+    for (int i = 0; i < count; ++i) f(i, 0);
+    return;
+  }
+#pragma omp parallel for num_threads(workers) schedule(static)
+  for (int i = 0; i < count; ++i) {
+    try {
+      f(i, omp_get_thread_num());
+    } catch (...) {
+#pragma omp critical(ho2_parallel_items_error)
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace ho2::detail
