@@ -171,6 +171,9 @@ TEST_CASE("layer_norm: gradients and normalisation") {
   for (auto [r, c] : std::vector<std::pair<int, int>>{{1, 2}, {1, 5}, {4, 2}, {3, 6}}) {
     check_gradients("layer_norm", {random_matrix(rng, r, c, -2, 2), random_matrix(rng, 1, c), random_matrix(rng, 1, c)},
                     [](TapeD&, Inputs v) { return layer_norm(v[0], v[1], v[2]); }, {.rtol = 1e-4, .atol = 1e-6});
+    check_gradients("layer_norm_tanh",
+                    {random_matrix(rng, r, c, -2, 2), random_matrix(rng, 1, c), random_matrix(rng, 1, c)},
+                    [](TapeD&, Inputs v) { return layer_norm_tanh(v[0], v[1], v[2]); }, {.rtol = 1e-4, .atol = 1e-6});
   }
   TapeD tape;
   const MatrixD x = random_matrix(rng, 5, 8, -3, 3);
@@ -190,6 +193,12 @@ TEST_CASE("layer_norm: gradients and normalisation") {
   const MatrixD recorded = tape.value(recorded_var);
   const MatrixD plain = no_grad.value(layer_norm(no_grad.constant(x), no_grad.param(gain), no_grad.constant(bias)));
   CHECK((recorded - plain).cwiseAbs().maxCoeff() < 1e-12);
+  // The fused tanh form is tanh of the plain one, recording or not.
+  const MatrixD fused = tape.value(layer_norm_tanh(tape.constant(x), tape.param(gain), tape.constant(bias)));
+  const MatrixD fused_plain =
+      no_grad.value(layer_norm_tanh(no_grad.constant(x), no_grad.param(gain), no_grad.constant(bias)));
+  CHECK((fused - recorded.array().tanh().matrix()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((fused_plain - recorded.array().tanh().matrix()).cwiseAbs().maxCoeff() < 1e-12);
 }
 
 TEST_CASE("layout ops: gradients") {

@@ -51,6 +51,12 @@ BasicVar<T> BasicLayerNorm<T>::operator()(BasicVar<T> x) const {
 }
 
 template <class T>
+BasicVar<T> BasicLayerNorm<T>::with_tanh(BasicVar<T> x) const {
+  BasicTape<T>& tape = *x.tape;
+  return layer_norm_tanh(x, tape.param(*gain_), tape.param(*bias_), eps_);
+}
+
+template <class T>
 BasicMlp<T>::BasicMlp(BasicParameterSet<T>& params, const std::string& name, int in, const std::vector<int>& sizes,
                       Rng& rng, MlpOptions options)
     : options_(options), out_(sizes.empty() ? in : sizes.back()) {
@@ -69,7 +75,7 @@ BasicVar<T> BasicMlp<T>::operator()(BasicVar<T> x) const {
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     x = layers_[i](x);
     if (i + 1 == layers_.size() && !options_.activate_final) break;
-    x = (i == 0 && norm_) ? tanh((*norm_)(x)) : activate(x, options_.activation);
+    x = (i == 0 && norm_) ? norm_->with_tanh(x) : activate(x, options_.activation);
   }
   return x;
 }

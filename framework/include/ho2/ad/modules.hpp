@@ -44,6 +44,8 @@ class BasicLayerNorm {
   BasicLayerNorm(BasicParameterSet<T>& params, const std::string& name, int dim, T eps = T(1e-5));
   // Normalises each row of an N x dim Var.
   BasicVar<T> operator()(BasicVar<T> x) const;
+  // tanh of the normalised rows, as one node.
+  BasicVar<T> with_tanh(BasicVar<T> x) const;
 
  private:
   BasicParameter<T>* gain_;

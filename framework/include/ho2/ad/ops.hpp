@@ -71,6 +71,9 @@ template <class T> BasicVar<T> softmax(BasicVar<T> x, Axis axis);      // exp(lo
 // Per-row layer norm: (x - mean_row) / sqrt(var_row + eps) * gain + bias; gain, bias 1 x C.
 template <class T>
 BasicVar<T> layer_norm(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, ScalarOf<T> eps = ScalarOf<T>(1e-5));
+// tanh(layer_norm(x, gain, bias, eps)) as one node (the torsos' first layer).
+template <class T>
+BasicVar<T> layer_norm_tanh(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, ScalarOf<T> eps = ScalarOf<T>(1e-5));
 
 // ---- layout ----
 // Side-by-side concatenation of blocks with equal row counts.
