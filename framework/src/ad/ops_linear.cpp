@@ -1,5 +1,6 @@
-// Matrix product, bias add, the fused dense layer and transpose. Products go
-// through Eigen's (OpenMP-threaded) GEMM with .noalias() so no temporaries appear.
+// Matrix product, bias add, the fused dense layer and transpose. Products go through
+// detail::gemm (ho2/ad/gemm.hpp), which writes into the node's buffers directly.
+#include "ho2/ad/gemm.hpp"
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"
 
@@ -8,12 +9,22 @@
 namespace ho2 {
 namespace {
 
+using detail::Op;
+using detail::view;
+
+// Gradients of y = a b: da += g b^T, db += a^T g.
+template <class T>
+void product_backward(BasicTape<T>& tape, const detail::Node<T>& n) {
+  const int a = n.inputs[0], b = n.inputs[1];
+  if (tape.node(a).requires_grad)
+    detail::gemm(view(n.grad), Op::kNone, view(tape.value(b)), Op::kTranspose, view(tape.grad_buffer(a)), true);
+  if (tape.node(b).requires_grad)
+    detail::gemm(view(tape.value(a)), Op::kTranspose, view(n.grad), Op::kNone, view(tape.grad_buffer(b)), true);
+}
+
 template <class T>
 void matmul_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
-  const int a = n.inputs[0], b = n.inputs[1];
-  if (tape.node(a).requires_grad) tape.grad_buffer(a).noalias() += n.grad * tape.value(b).transpose();
-  if (tape.node(b).requires_grad) tape.grad_buffer(b).noalias() += tape.value(a).transpose() * n.grad;
+  product_backward(tape, tape.node(id));
 }
 
 template <class T>
@@ -33,9 +44,8 @@ void add_bias_backward(BasicTape<T>& tape, int id) {
 template <class T>
 void linear_backward(BasicTape<T>& tape, int id) {
   const detail::Node<T>& n = tape.node(id);
-  const int x = n.inputs[0], w = n.inputs[1], b = n.inputs[2];
-  if (tape.node(x).requires_grad) tape.grad_buffer(x).noalias() += n.grad * tape.value(w).transpose();
-  if (tape.node(w).requires_grad) tape.grad_buffer(w).noalias() += tape.value(x).transpose() * n.grad;
+  product_backward(tape, n);
+  const int b = n.inputs[2];
   if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.grad.colwise().sum();
 }
 
@@ -56,7 +66,7 @@ BasicVar<T> matmul(BasicVar<T> a, BasicVar<T> b) {
   if (av.cols() != bv.rows()) throw std::invalid_argument("ad: matmul: inner dimensions differ");
   detail::Node<T>& n = tape.push_node(&matmul_backward<T>, {a.id, b.id});
   n.value.resize(av.rows(), bv.cols());
-  n.value.noalias() = av * bv;
+  detail::gemm(view(av), Op::kNone, view(bv), Op::kNone, view(n.value), false);
   return tape.last();
 }
 
@@ -86,12 +96,8 @@ BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b) {
   if (bv.rows() != 1 || bv.cols() != wv.cols()) throw std::invalid_argument("ad: linear: bias must be 1 x cols(w)");
   detail::Node<T>& n = tape.push_node(&linear_backward<T>, {x.id, w.id, b.id});
   n.value.resize(xv.rows(), wv.cols());
-  // The product accumulates onto the broadcast bias: one pass over the output
-  // instead of Eigen's zero fill plus a separate bias pass.
-  detail::parallel_rows(xv.rows(), wv.cols(), [&](Eigen::Index s, Eigen::Index c) {
-    n.value.middleRows(s, c).rowwise() = bv.row(0);
-  });
-  n.value.noalias() += xv * wv;
+  // The bias enters where the product is stored: one pass over the output.
+  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, bv.data());
   return tape.last();
 }
 

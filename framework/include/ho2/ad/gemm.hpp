@@ -1,0 +1,51 @@
+#pragma once
+// The tape's matrix product: C = op(A) op(B) (+ C), op = identity or transpose, on
+// row-major blocks. Single precision on an AVX-512 build runs a packed register-tile
+// kernel (a 12 x 32 tile of C in 24 vector registers; about 1.4x the throughput of
+// Eigen 3.4's 48 x 4 product kernel on the learner's 256-wide layers, see
+// framework/bench/bench_autodiff.cpp). Double precision, other CPUs and tiny products
+// go through Eigen. Either way the result does not depend on the thread count: every
+// entry of C is summed in the same order by one thread.
+#include "ho2/ad/tape.hpp"
+
+#include <type_traits>
+
+namespace ho2::detail {
+
+// A row-major block: data, rows, cols and the distance between rows.
+template <class T>
+struct MatrixView {
+  T* data;
+  Eigen::Index rows, cols, stride;
+  operator MatrixView<const T>() const { return {data, rows, cols, stride}; }
+};
+
+template <class T>
+MatrixView<const T> view(const MatrixT<T>& m) {
+  return {m.data(), m.rows(), m.cols(), m.cols()};
+}
+template <class T>
+MatrixView<T> view(MatrixT<T>& m) {
+  return {m.data(), m.rows(), m.cols(), m.cols()};
+}
+template <class T>
+MatrixView<const T> middle_rows(const MatrixT<T>& m, Eigen::Index begin, Eigen::Index count) {
+  return {m.data() + begin * m.cols(), count, m.cols(), m.cols()};
+}
+template <class T>
+MatrixView<T> middle_rows(MatrixT<T>& m, Eigen::Index begin, Eigen::Index count) {
+  return {m.data() + begin * m.cols(), count, m.cols(), m.cols()};
+}
+
+enum class Op { kNone, kTranspose };
+
+// c = op_a(a) * op_b(b), or c += op_a(a) * op_b(b) when `accumulate`, or with a bias
+// row (cols(c) values, not accumulating) c = bias + op_a(a) * op_b(b) in the same pass.
+// c must already have the product's shape. Threads over rows of c (ho2::num_threads()) when the
+// product is large and the caller is not inside a parallel region.
+// T is taken from c; a and b may be views of mutable or const matrices.
+template <class T>
+void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
+          MatrixView<T> c, bool accumulate, const T* bias = nullptr);
+
+}  // namespace ho2::detail

@@ -1,0 +1,237 @@
+// The tape's matrix product (see ho2/ad/gemm.hpp). The single-precision kernel follows
+// the Goto/BLIS layout: op(B) is packed once per depth block into 32-column panels
+// shared by all threads, each 12-row strip of op(A) is packed into a thread's own
+// buffer (kept in L1), and the micro-kernel holds a 12 x 32 tile of C in 24 zmm
+// registers, so every k costs two vector loads and twelve broadcasts for 24 FMAs.
+#include "ho2/ad/gemm.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace ho2::detail {
+namespace {
+
+template <class T>
+using Map = Eigen::Map<MatrixT<T>, 0, Eigen::OuterStride<>>;
+template <class T>
+using ConstMap = Eigen::Map<const MatrixT<T>, 0, Eigen::OuterStride<>>;
+
+template <class T>
+void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, MatrixView<T> c, bool accumulate,
+                const T* bias) {
+  const ConstMap<T> am(a.data, a.rows, a.cols, Eigen::OuterStride<>(a.stride));
+  const ConstMap<T> bm(b.data, b.rows, b.cols, Eigen::OuterStride<>(b.stride));
+  Map<T> cm(c.data, c.rows, c.cols, Eigen::OuterStride<>(c.stride));
+  if (!accumulate && bias != nullptr)
+    cm.rowwise() = Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(bias, c.cols);
+  else if (!accumulate)
+    cm.setZero();
+  const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
+  if (!ta && !tb) cm.noalias() += am * bm;
+  else if (ta && !tb) cm.noalias() += am.transpose() * bm;
+  else if (!ta && tb) cm.noalias() += am * bm.transpose();
+  else cm.noalias() += am.transpose() * bm.transpose();
+}
+
+#if defined(__AVX512F__)
+constexpr int kMr = 12;   // rows of the register tile
+constexpr int kNr = 32;   // columns of the register tile: two zmm vectors
+constexpr int kKc = 256;  // depth block: a packed strip of A is kMr * kKc floats (12 KiB)
+
+// Below this many multiply-adds, or for outputs narrower than one vector, packing
+// costs more than it saves and Eigen's kernels are used.
+constexpr double kMinMacs = double(1 << 16);
+
+// ap[k * kMr + r] = op(A)(row + r, depth + k), rows past `rows` zero.
+void pack_a(MatrixView<const float> a, Op op, Eigen::Index row, int rows, Eigen::Index depth, int kc, float* ap) {
+  if (op == Op::kTranspose) {
+    for (int k = 0; k < kc; ++k) {
+      const float* src = a.data + (depth + k) * a.stride + row;
+      float* dst = ap + k * kMr;
+      int r = 0;
+      for (; r < rows; ++r) dst[r] = src[r];
+      for (; r < kMr; ++r) dst[r] = 0.0f;
+    }
+    return;
+  }
+  for (int r = 0; r < kMr; ++r) {
+    if (r < rows) {
+      const float* src = a.data + (row + r) * a.stride + depth;
+      for (int k = 0; k < kc; ++k) ap[k * kMr + r] = src[k];
+    } else {
+      for (int k = 0; k < kc; ++k) ap[k * kMr + r] = 0.0f;
+    }
+  }
+}
+
+// bp[k * kNr + j] = op(B)(depth + k, col + j), columns past `cols` zero.
+void pack_b(MatrixView<const float> b, Op op, Eigen::Index col, int cols, Eigen::Index depth, int kc, float* bp) {
+  if (op == Op::kNone) {
+    for (int k = 0; k < kc; ++k) {
+      const float* src = b.data + (depth + k) * b.stride + col;
+      float* dst = bp + k * kNr;
+      int j = 0;
+      for (; j < cols; ++j) dst[j] = src[j];
+      for (; j < kNr; ++j) dst[j] = 0.0f;
+    }
+    return;
+  }
+  for (int j = 0; j < kNr; ++j) {
+    if (j < cols) {
+      const float* src = b.data + (col + j) * b.stride + depth;  // op(B)(k, j) = B(j, k)
+      for (int k = 0; k < kc; ++k) bp[k * kNr + j] = src[k];
+    } else {
+      for (int k = 0; k < kc; ++k) bp[k * kNr + j] = 0.0f;
+    }
+  }
+}
+
+// How a tile of C starts: overwritten, added to, or overwritten by bias + product.
+enum class Start { kStore, kAdd, kBias };
+
+// C tile (rows x cols of a kMr x kNr tile at c) = or += the packed strips' product;
+// with Start::kBias, bias points at the tile's first column of the bias row.
+template <Start start>
+inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, float* c, Eigen::Index ldc,
+                         int rows, int cols, const float* bias) {
+  __m512 acc[kMr][2];
+#pragma GCC unroll 12
+  for (int r = 0; r < kMr; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
+#pragma GCC unroll 4
+  for (int k = 0; k < kc; ++k) {
+    const __m512 b0 = _mm512_loadu_ps(bp + k * kNr);
+    const __m512 b1 = _mm512_loadu_ps(bp + k * kNr + 16);
+#pragma GCC unroll 12
+    for (int r = 0; r < kMr; ++r) {
+      const __m512 a = _mm512_set1_ps(ap[k * kMr + r]);
+      acc[r][0] = _mm512_fmadd_ps(a, b0, acc[r][0]);
+      acc[r][1] = _mm512_fmadd_ps(a, b1, acc[r][1]);
+    }
+  }
+  const __mmask16 m0 = cols >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << cols) - 1);
+  const __mmask16 m1 = cols >= 32 ? __mmask16(0xFFFF) : cols <= 16 ? __mmask16(0) : __mmask16((1u << (cols - 16)) - 1);
+  __m512 base0 = _mm512_setzero_ps(), base1 = _mm512_setzero_ps();
+  if constexpr (start == Start::kBias) {
+    base0 = _mm512_maskz_loadu_ps(m0, bias);
+    base1 = _mm512_maskz_loadu_ps(m1, bias + 16);
+  }
+#pragma GCC unroll 12
+  for (int r = 0; r < kMr; ++r) {
+    if (r >= rows) break;
+    float* p = c + r * ldc;
+    if constexpr (start == Start::kAdd) {
+      base0 = _mm512_maskz_loadu_ps(m0, p);
+      base1 = _mm512_maskz_loadu_ps(m1, p + 16);
+    }
+    _mm512_mask_storeu_ps(p, m0, _mm512_add_ps(base0, acc[r][0]));
+    _mm512_mask_storeu_ps(p + 16, m1, _mm512_add_ps(base1, acc[r][1]));
+  }
+}
+
+// The packed panels of op(B), grown once per calling thread and reused.
+std::vector<float>& panel_buffer() {
+  thread_local std::vector<float> buffer;
+  return buffer;
+}
+
+// [begin, end) of `count` items for part `part` of `parts` (static split).
+inline std::pair<int, int> share(int count, int part, int parts) {
+  const int chunk = (count + parts - 1) / parts;
+  return {std::min(count, part * chunk), std::min(count, (part + 1) * chunk)};
+}
+
+void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
+                 bool accumulate, const float* bias) {
+  const Eigen::Index m = c.rows, n = c.cols;
+  const Eigen::Index depth_total = op_a == Op::kNone ? a.cols : a.rows;
+  const int panels = int((n + kNr - 1) / kNr);
+  const int strips = int((m + kMr - 1) / kMr);
+  std::vector<float>& buffer = panel_buffer();
+  const std::size_t need = std::size_t(panels) * kKc * kNr;
+  if (buffer.size() < need) buffer.resize(need);
+  float* bp = buffer.data();
+  const double macs = double(m) * double(n) * double(depth_total);
+  const int threads = omp_in_parallel() || macs < 64.0 * kMinMacs ? 1 : std::min(Eigen::nbThreads(), strips);
+  for (Eigen::Index depth = 0; depth < depth_total; depth += kKc) {
+    const int kc = int(std::min<Eigen::Index>(kKc, depth_total - depth));
+    const Start start = accumulate || depth > 0 ? Start::kAdd : bias != nullptr ? Start::kBias : Start::kStore;
+    auto pack_panels = [&](int part, int parts) {
+      const auto [begin, end] = share(panels, part, parts);
+      for (int p = begin; p < end; ++p) {
+        const Eigen::Index col = Eigen::Index(p) * kNr;
+        pack_b(b, op_b, col, int(std::min<Eigen::Index>(kNr, n - col)), depth, kc, bp + std::size_t(p) * kKc * kNr);
+      }
+    };
+    auto multiply_strips = [&](int part, int parts) {
+      alignas(64) float ap[kMr * kKc];
+      const auto [begin, end] = share(strips, part, parts);
+      for (int s = begin; s < end; ++s) {
+        const Eigen::Index row = Eigen::Index(s) * kMr;
+        const int rows = int(std::min<Eigen::Index>(kMr, m - row));
+        pack_a(a, op_a, row, rows, depth, kc, ap);
+        for (int p = 0; p < panels; ++p) {
+          const Eigen::Index col = Eigen::Index(p) * kNr;
+          const float* panel = bp + std::size_t(p) * kKc * kNr;
+          float* tile = c.data + row * c.stride + col;
+          const int cols = int(std::min<Eigen::Index>(kNr, n - col));
+          switch (start) {
+            case Start::kStore: micro_kernel<Start::kStore>(kc, ap, panel, tile, c.stride, rows, cols, nullptr); break;
+            case Start::kAdd: micro_kernel<Start::kAdd>(kc, ap, panel, tile, c.stride, rows, cols, nullptr); break;
+            case Start::kBias: micro_kernel<Start::kBias>(kc, ap, panel, tile, c.stride, rows, cols, bias + col); break;
+          }
+        }
+      }
+    };
+    if (threads == 1) {
+      pack_panels(0, 1);
+      multiply_strips(0, 1);
+      continue;
+    }
+#pragma omp parallel num_threads(threads)
+    {
+      const int part = omp_get_thread_num(), parts = omp_get_num_threads();
+      pack_panels(part, parts);
+#pragma omp barrier
+      multiply_strips(part, parts);
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+template <class T>
+void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
+          MatrixView<T> c, bool accumulate, const T* bias) {
+  const Eigen::Index m = op_a == Op::kNone ? a.rows : a.cols;
+  const Eigen::Index depth = op_a == Op::kNone ? a.cols : a.rows;
+  const Eigen::Index depth_b = op_b == Op::kNone ? b.rows : b.cols;
+  const Eigen::Index n = op_b == Op::kNone ? b.cols : b.rows;
+  if (depth != depth_b || c.rows != m || c.cols != n) throw std::invalid_argument("gemm: shapes do not match");
+  if (m == 0 || n == 0) return;
+#if defined(__AVX512F__)
+  if constexpr (std::is_same_v<T, float>) {
+    if (depth > 0 && n >= 16 && double(m) * double(n) * double(depth) >= kMinMacs) {
+      packed_gemm(a, op_a, b, op_b, c, accumulate, bias);
+      return;
+    }
+  }
+#endif
+  eigen_gemm(a, op_a, b, op_b, c, accumulate, bias);
+}
+
+template void gemm<float>(MatrixView<const float>, Op, MatrixView<const float>, Op, MatrixView<float>, bool,
+                          const float*);
+template void gemm<double>(MatrixView<const double>, Op, MatrixView<const double>, Op, MatrixView<double>, bool,
+                           const double*);
+
+}  // namespace ho2::detail

@@ -1,0 +1,137 @@
+// The tape's matrix product (ho2/ad/gemm.hpp): the single-precision packed kernel and
+// the Eigen path against double-precision products, on shapes that hit every edge of
+// the 12 x 32 register tile and the 256-deep blocking, with and without transposes,
+// accumulating or starting from a bias row, on strided views; thread-count independence; the product ops wired through it.
+#include "ho2/ad/ad.hpp"
+#include "ho2/ad/gemm.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+namespace ho2 {
+namespace {
+
+using detail::Op;
+
+struct Shape {
+  int m, n, k;
+};
+
+// Products from tiny (Eigen path) to multi-block (packed path, m and n not multiples
+// of the tile, depth not a multiple of the block).
+const Shape kShapes[] = {{1, 1, 1}, {3, 5, 7}, {12, 32, 256}, {37, 45, 300}, {64, 16, 64},
+                         {13, 33, 513}, {256, 256, 256}, {300, 3, 256}, {5, 200, 90}};
+
+Matrix random_float(Rng& rng, int rows, int cols) {
+  Matrix m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = float(2.0 * rng.uniform() - 1.0);
+  return m;
+}
+
+// Stored operand of op(X) with shape rows x cols: X itself, or its transpose.
+Matrix stored(Rng& rng, Op op, int rows, int cols) {
+  return op == Op::kNone ? random_float(rng, rows, cols) : random_float(rng, cols, rows);
+}
+
+MatrixD applied(const Matrix& x, Op op) {
+  const MatrixD d = x.cast<double>();
+  return op == Op::kNone ? d : MatrixD(d.transpose());
+}
+
+TEST_CASE("gemm equals the double-precision product for every shape, transpose and mode") {
+  Rng rng(3);
+  for (const Shape s : kShapes) {
+    for (Op op_a : {Op::kNone, Op::kTranspose}) {
+      for (Op op_b : {Op::kNone, Op::kTranspose}) {
+        for (int mode : {0, 1, 2}) {  // c = product, c += product, c = bias + product
+          const bool accumulate = mode == 1;
+          CAPTURE(s.m);
+          CAPTURE(s.n);
+          CAPTURE(s.k);
+          CAPTURE(int(op_a));
+          CAPTURE(int(op_b));
+          CAPTURE(mode);
+          const Matrix a = stored(rng, op_a, s.m, s.k);
+          const Matrix b = stored(rng, op_b, s.k, s.n);
+          const Matrix bias = random_float(rng, 1, s.n);
+          Matrix c = random_float(rng, s.m, s.n);
+          MatrixD expected = applied(a, op_a) * applied(b, op_b);
+          if (mode == 1) expected += c.cast<double>();
+          if (mode == 2) expected.rowwise() += bias.cast<double>().row(0);
+          detail::gemm(detail::view(a), op_a, detail::view(b), op_b, detail::view(c), accumulate,
+                       mode == 2 ? bias.data() : nullptr);
+          // float rounding of k products of numbers in [-1, 1]
+          const double tolerance = 1e-6 * (s.k + 1);
+          CHECK((c.cast<double>() - expected).cwiseAbs().maxCoeff() <= tolerance);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("gemm reads and writes strided blocks without touching what lies beside them") {
+  Rng rng(5);
+  const Matrix a = random_float(rng, 50, 300);  // op(A) = its left 280 columns
+  const Matrix b = random_float(rng, 280, 70);
+  Matrix c = random_float(rng, 60, 90);  // the product goes to rows 4..53, columns 0..69
+  const Matrix before = c;
+  const detail::MatrixView<const float> av{a.data(), 50, 280, a.cols()};
+  const detail::MatrixView<float> cv{c.data() + 4 * c.cols(), 50, 70, c.cols()};
+  detail::gemm(av, Op::kNone, detail::view(b), Op::kNone, cv, true);
+  const MatrixD expected = before.block(4, 0, 50, 70).cast<double>() +
+                           a.leftCols(280).cast<double>() * b.cast<double>();
+  CHECK((c.block(4, 0, 50, 70).cast<double>() - expected).cwiseAbs().maxCoeff() <= 1e-6 * 281);
+  CHECK(c.rightCols(20) == before.rightCols(20));
+  CHECK(c.topRows(4) == before.topRows(4));
+  CHECK(c.bottomRows(6) == before.bottomRows(6));
+}
+
+TEST_CASE("gemm gives bit-identical results with one and with two threads") {
+  Rng rng(9);
+  const Matrix a = random_float(rng, 517, 300);
+  const Matrix b = random_float(rng, 300, 260);
+  Matrix one(517, 260), two(517, 260);
+  set_num_threads(1);
+  detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(one), false);
+  set_num_threads(2);
+  detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(two), false);
+  set_num_threads(1);
+  CHECK(one == two);
+}
+
+TEST_CASE("gemm rejects operands whose shapes do not match") {
+  const Matrix a(4, 5), b(6, 3);
+  Matrix c(4, 3);
+  CHECK_THROWS_AS(detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(c), false),
+                  std::invalid_argument);
+}
+
+// matmul and linear in float (the packed kernel at these sizes) against the same ops
+// in double (Eigen): values and every gradient.
+TEST_CASE("float matmul and linear agree with double values and gradients") {
+  Rng rng(11);
+  const Matrix x = random_float(rng, 200, 70), w = random_float(rng, 70, 96), bias = random_float(rng, 1, 96);
+  const Matrix g = random_float(rng, 200, 96);
+  for (bool with_bias : {false, true}) {
+    CAPTURE(with_bias);
+    Parameter px{"x", x, Matrix::Zero(200, 70)}, pw{"w", w, Matrix::Zero(70, 96)}, pb{"b", bias, Matrix::Zero(1, 96)};
+    ParameterD dx{"x", x.cast<double>(), MatrixD::Zero(200, 70)}, dw{"w", w.cast<double>(), MatrixD::Zero(70, 96)},
+        db{"b", bias.cast<double>(), MatrixD::Zero(1, 96)};
+    Tape tape;
+    TapeD tape_d;
+    const Var y = with_bias ? linear(tape.param(px), tape.param(pw), tape.param(pb)) : matmul(tape.param(px), tape.param(pw));
+    const VarD y_d = with_bias ? linear(tape_d.param(dx), tape_d.param(dw), tape_d.param(db))
+                               : matmul(tape_d.param(dx), tape_d.param(dw));
+    const Matrix value = tape.value(y);
+    CHECK((value.cast<double>() - tape_d.value(y_d)).cwiseAbs().maxCoeff() <= 1e-4);
+    tape.backward(sum(y * tape.constant(g)));
+    tape_d.backward(sum(y_d * tape_d.constant(g.cast<double>())));
+    CHECK((px.grad.cast<double>() - dx.grad).cwiseAbs().maxCoeff() <= 1e-4);
+    CHECK((pw.grad.cast<double>() - dw.grad).cwiseAbs().maxCoeff() <= 1e-3);
+    if (with_bias) CHECK((pb.grad.cast<double>() - db.grad).cwiseAbs().maxCoeff() <= 1e-3);
+  }
+}
+
+}  // namespace
+}  // namespace ho2
