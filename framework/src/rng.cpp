@@ -1,5 +1,8 @@
 #include "ho2/rng.hpp"
 
+#include "ho2/ad/eigen_core.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -61,6 +64,29 @@ double Rng::normal() {
   const double u1 = 1.0 - uniform();
   const double u2 = uniform();
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+void Rng::fill_normal(std::span<float> out) {
+  constexpr std::size_t kPairs = 128;  // per chunk: stack buffers, one vectorised pass each
+  alignas(64) float radius[kPairs], angle[kPairs], first[kPairs], second[kPairs];
+  for (std::size_t done = 0; done < out.size();) {
+    const std::size_t pairs = std::min(kPairs, (out.size() - done + 1) / 2);
+    for (std::size_t p = 0; p < pairs; ++p) {
+      const std::uint64_t bits = next();
+      radius[p] = static_cast<float>((bits >> 40) + 1) * 0x1.0p-24f;  // (0, 1]: finite log
+      angle[p] = static_cast<float>((bits >> 16) & 0xFFFFFFu) * 0x1.0p-24f;
+    }
+    const auto n = static_cast<Eigen::Index>(pairs);
+    Eigen::Map<Eigen::ArrayXf> r(radius, n), a(angle, n);
+    r = (-2.0f * r.log()).sqrt();
+    a *= 2.0f * std::numbers::pi_v<float>;
+    Eigen::Map<Eigen::ArrayXf>(first, n) = r * a.cos();
+    Eigen::Map<Eigen::ArrayXf>(second, n) = r * a.sin();
+    for (std::size_t p = 0; p < pairs; ++p) {
+      out[done++] = first[p];
+      if (done < out.size()) out[done++] = second[p];
+    }
+  }
 }
 
 int Rng::categorical(std::span<const double> probs) { return categorical_impl(*this, probs); }

@@ -198,14 +198,16 @@ void MpoOptimizer::run_target_policy() {
 void MpoOptimizer::sample_block(int j, const Matrix& mean, const Matrix& stddev, Rng& rng) {
   const int R1 = static_cast<int>(mean.rows());
   const int K = num_options_, A = context_.env->action_size;
+  const auto first = static_cast<Eigen::Index>(j) * R1;
+  // The block's standard normal noise in bulk, then a = mean_o + stddev_o * noise.
+  auto block = sample_action_.middleRows(first, R1);
+  rng.fill_normal(std::span<float>(block.data(), static_cast<std::size_t>(block.size())));
   for (int r = 0; r < R1; ++r) {
-    const std::size_t s = static_cast<std::size_t>(j) * R1 + r;
+    const std::size_t s = static_cast<std::size_t>(first) + r;
     const int o = K == 1 ? 0 : rng.categorical(std::span<const float>(alpha_.row(r).data(), static_cast<std::size_t>(K)));
     sample_option_[s] = o;
     sample_task_[s] = rows_.task[static_cast<std::size_t>(r)];
-    for (int a = 0; a < A; ++a)
-      sample_action_(static_cast<Eigen::Index>(s), a) =
-          mean(r, o * A + a) + stddev(r, o * A + a) * static_cast<float>(rng.normal());
+    for (int a = 0; a < A; ++a) block(r, a) = mean(r, o * A + a) + stddev(r, o * A + a) * block(r, a);
   }
 }
 

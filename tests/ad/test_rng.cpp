@@ -86,5 +86,47 @@ TEST_CASE("Rng: uniform, normal and categorical statistics") {
   CHECK_THROWS_AS(r.categorical(bad), std::invalid_argument);
 }
 
+// Bulk single-precision normals against the standard normal's moments and
+// probabilities (Monte Carlo tolerances at 400000 draws: about 5 standard errors).
+TEST_CASE("Rng: fill_normal draws standard normals, pairs independent") {
+  Rng r(13);
+  std::vector<float> z(400000);
+  r.fill_normal(z);
+  double m1 = 0, m2 = 0, m3 = 0, m4 = 0, within1 = 0, within2 = 0, pair_sq = 0;
+  for (float v : z) {
+    const double x = v;
+    m1 += x;
+    m2 += x * x;
+    m3 += x * x * x;
+    m4 += x * x * x * x;
+    within1 += std::abs(x) < 1.0;
+    within2 += std::abs(x) < 2.0;
+  }
+  const double n = static_cast<double>(z.size());
+  // cos and sin of one pair are uncorrelated and so are their squares (independence).
+  for (std::size_t i = 0; i + 1 < z.size(); i += 2) pair_sq += (z[i] * z[i] - 1.0) * (z[i + 1] * z[i + 1] - 1.0);
+  CHECK(std::abs(m1 / n) < 0.008);
+  CHECK(m2 / n == doctest::Approx(1.0).epsilon(0.012));
+  CHECK(std::abs(m3 / n) < 0.02);
+  CHECK(m4 / n == doctest::Approx(3.0).epsilon(0.03));
+  CHECK(within1 / n == doctest::Approx(0.682689).epsilon(0.005));
+  CHECK(within2 / n == doctest::Approx(0.954500).epsilon(0.002));
+  CHECK(std::abs(pair_sq / (n / 2)) < 0.03);
+  for (float v : z) REQUIRE(std::isfinite(v));
+}
+
+TEST_CASE("Rng: fill_normal is determined by the seed and fills odd lengths") {
+  for (std::size_t size : {std::size_t(0), std::size_t(1), std::size_t(7), std::size_t(257), std::size_t(1000)}) {
+    CAPTURE(size);
+    Rng a(21), b(21);
+    std::vector<float> x(size, 99.0f), y(size, -99.0f);
+    a.fill_normal(x);
+    b.fill_normal(y);
+    CHECK(x == y);
+    for (float v : x) CHECK(std::abs(v) < 6.0f);
+    CHECK(a.next() == b.next());
+  }
+}
+
 }  // namespace
 }  // namespace ho2

@@ -21,6 +21,12 @@ class Rng {
   // Standard normal draw (Box-Muller on two uniforms; no cached spare, so state() is
   // the complete state).
   double normal();
+  // Fills `out` with standard normal draws in single precision (for sampling float
+  // actions in bulk): Box-Muller on 24-bit uniforms, two per raw output, using both
+  // the cosine and the sine of every pair, vectorised. Draws beyond 5.77 sigma (the
+  // smallest uniform is 2^-24; probability 8e-9) are not produced. A different
+  // stream from normal(): the same seed gives other numbers.
+  void fill_normal(std::span<float> out);
   // Index i drawn with probability probs[i] / sum(probs); probs must be non-negative
   // with a positive sum.
   int categorical(std::span<const double> probs);

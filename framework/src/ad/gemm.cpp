@@ -63,13 +63,32 @@ void pack_a(MatrixView<const float> a, Op op, Eigen::Index row, int rows, Eigen:
     }
     return;
   }
-  for (int r = 0; r < kMr; ++r) {
-    if (r < rows) {
-      const float* src = a.data + (row + r) * a.stride + depth;
-      for (int k = 0; k < kc; ++k) ap[k * kMr + r] = src[k];
-    } else {
-      for (int k = 0; k < kc; ++k) ap[k * kMr + r] = 0.0f;
+  int k0 = 0;
+  if (rows == kMr) {
+    // Full strip: 4 x 4 blocks (four rows, four depths) transposed in registers, four
+    // times fewer memory operations than the element loop below (7% of a product).
+    const float* src = a.data + row * a.stride + depth;
+    for (; k0 + 4 <= kc; k0 += 4) {
+      for (int g = 0; g < kMr; g += 4) {
+        __m128 r0 = _mm_loadu_ps(src + (g + 0) * a.stride + k0);
+        __m128 r1 = _mm_loadu_ps(src + (g + 1) * a.stride + k0);
+        __m128 r2 = _mm_loadu_ps(src + (g + 2) * a.stride + k0);
+        __m128 r3 = _mm_loadu_ps(src + (g + 3) * a.stride + k0);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_storeu_ps(ap + (k0 + 0) * kMr + g, r0);
+        _mm_storeu_ps(ap + (k0 + 1) * kMr + g, r1);
+        _mm_storeu_ps(ap + (k0 + 2) * kMr + g, r2);
+        _mm_storeu_ps(ap + (k0 + 3) * kMr + g, r3);
+      }
     }
+  }
+  for (int r = 0; r < kMr; ++r) {
+    if (r >= rows) {
+      for (int k = k0; k < kc; ++k) ap[k * kMr + r] = 0.0f;
+      continue;
+    }
+    const float* src = a.data + (row + r) * a.stride + depth;
+    for (int k = k0; k < kc; ++k) ap[k * kMr + r] = src[k];
   }
 }
 

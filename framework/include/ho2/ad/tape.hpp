@@ -6,17 +6,7 @@
 // the node counter, so a tape reused across learner steps with repeating shapes keeps
 // all its buffers and allocates nothing. Ops are free functions (see ops.hpp) that
 // append a node and register a plain function pointer for their backward rule.
-// GCC 12's AVX-512 intrinsics self-initialise "undefined" vectors, which its
-// -Wmaybe-uninitialized reports inside every vectorised Eigen kernel (GCC PR 105593).
-// The pragma covers the intrinsic headers' lines, so it must wrap Eigen's first include.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <Eigen/Core>
-#pragma GCC diagnostic pop
-#else
-#include <Eigen/Core>
-#endif
+#include "ho2/ad/eigen_core.hpp"
 
 #include <deque>
 #include <initializer_list>
