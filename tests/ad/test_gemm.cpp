@@ -133,5 +133,26 @@ TEST_CASE("float matmul and linear agree with double values and gradients") {
   }
 }
 
+// The fused ELU epilogue (packed path here, 300 rows x 96 columns over a 513-deep
+// product, so the epilogue waits for the last depth block) against the separate ops
+// in float: same values bit for bit, gradients to rounding.
+TEST_CASE("float linear_elu equals elu(linear) in values and gradients") {
+  Rng rng(12);
+  const Matrix x = random_float(rng, 300, 513), w = random_float(rng, 513, 96), bias = random_float(rng, 1, 96);
+  const Matrix g = random_float(rng, 300, 96);
+  Parameter px{"x", x, Matrix::Zero(300, 513)}, pw{"w", w, Matrix::Zero(513, 96)}, pb{"b", bias, Matrix::Zero(1, 96)};
+  Parameter qx = px, qw = pw, qb = pb;
+  Tape fused_tape, plain_tape;
+  const Var fused = linear_elu(fused_tape.param(px), fused_tape.param(pw), fused_tape.param(pb));
+  const Var plain = elu(linear(plain_tape.param(qx), plain_tape.param(qw), plain_tape.param(qb)));
+  CHECK((fused_tape.value(fused) - plain_tape.value(plain)).cwiseAbs().maxCoeff() == 0.0f);
+  CHECK((fused_tape.value(fused).array() < 0.0f).any());  // both branches of elu exercised
+  fused_tape.backward(sum(fused * fused_tape.constant(g)));
+  plain_tape.backward(sum(plain * plain_tape.constant(g)));
+  CHECK((px.grad - qx.grad).cwiseAbs().maxCoeff() <= 1e-4f);
+  CHECK((pw.grad - qw.grad).cwiseAbs().maxCoeff() <= 1e-3f);
+  CHECK((pb.grad - qb.grad).cwiseAbs().maxCoeff() <= 1e-4f);
+}
+
 }  // namespace
 }  // namespace ho2

@@ -87,7 +87,7 @@ TEST_CASE("broadcasting binary ops: values and shape errors") {
   CHECK_THROWS_AS(tape.constant(a) + tape.constant(MatrixD::Ones(3, 3)), std::invalid_argument);
 }
 
-TEST_CASE("matmul, add_bias, linear, transpose: gradients") {
+TEST_CASE("matmul, add_bias, linear, linear_elu, transpose: gradients") {
   Rng rng(10);
   for (auto [m, k, n] : std::vector<std::tuple<int, int, int>>{{1, 1, 1}, {1, 4, 3}, {5, 1, 2}, {4, 3, 1}, {3, 5, 4}}) {
     check_gradients("matmul", {random_matrix(rng, m, k), random_matrix(rng, k, n)},
@@ -96,18 +96,24 @@ TEST_CASE("matmul, add_bias, linear, transpose: gradients") {
                     [](TapeD&, Inputs v) { return add_bias(v[0], v[1]); });
     check_gradients("linear", {random_matrix(rng, m, k), random_matrix(rng, k, n), random_matrix(rng, 1, n)},
                     [](TapeD&, Inputs v) { return linear(v[0], v[1], v[2]); });
+    check_gradients("linear_elu", {random_matrix(rng, m, k), random_matrix(rng, k, n), random_matrix(rng, 1, n)},
+                    [](TapeD&, Inputs v) { return linear_elu(v[0], v[1], v[2]); });
     check_gradients("transpose", {random_matrix(rng, m, n)}, [](TapeD&, Inputs v) { return transpose(v[0]); });
     // The fused layer is the product plus the bias, to rounding.
     const MatrixD x = random_matrix(rng, m, k), w = random_matrix(rng, k, n), b = random_matrix(rng, 1, n);
     TapeD t;
     const MatrixD fused = t.value(linear(t.constant(x), t.constant(w), t.constant(b)));
     CHECK((fused - ((x * w).rowwise() + b.row(0))).cwiseAbs().maxCoeff() < 1e-12);
+    const MatrixD fused_elu = t.value(linear_elu(t.constant(x), t.constant(w), t.constant(b)));
+    CHECK((fused_elu - t.value(elu(t.constant(fused)))).cwiseAbs().maxCoeff() < 1e-12);
   }
   TapeD tape;
   CHECK_THROWS_AS(matmul(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
   CHECK_THROWS_AS(linear(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(1, 3))),
                   std::invalid_argument);
   CHECK_THROWS_AS(linear(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(3, 2)), tape.constant(MatrixD::Ones(1, 3))),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(linear_elu(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(3, 2)), tape.constant(MatrixD::Ones(1, 3))),
                   std::invalid_argument);
   CHECK_THROWS_AS(add_bias(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
 }

@@ -27,7 +27,7 @@ using ConstMap = Eigen::Map<const MatrixT<T>, 0, Eigen::OuterStride<>>;
 
 template <class T>
 void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, MatrixView<T> c, bool accumulate,
-                const T* bias) {
+                const T* bias, Epilogue epilogue) {
   const ConstMap<T> am(a.data, a.rows, a.cols, Eigen::OuterStride<>(a.stride));
   const ConstMap<T> bm(b.data, b.rows, b.cols, Eigen::OuterStride<>(b.stride));
   Map<T> cm(c.data, c.rows, c.cols, Eigen::OuterStride<>(c.stride));
@@ -40,6 +40,7 @@ void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, 
   else if (ta && !tb) cm.noalias() += am.transpose() * bm;
   else if (!ta && tb) cm.noalias() += am * bm.transpose();
   else cm.noalias() += am.transpose() * bm.transpose();
+  if (epilogue == Epilogue::kElu) cm = cm.array().max(T(0)) + cm.array().min(T(0)).exp() - T(1);
 }
 
 #if defined(__AVX512F__)
@@ -119,7 +120,21 @@ enum class Start { kStore, kAdd, kBias };
 
 // C tile (rows x cols of a kMr x kNr tile at c) = or += the packed strips' product;
 // with Start::kBias, bias points at the tile's first column of the bias row.
-template <Start start>
+// Eigen's vectorised exp, so that the fused ELU equals the elu op's values bit for bit.
+inline __m512 elu(__m512 v) {
+  const __m512 zero = _mm512_setzero_ps();
+  // (max + exp) - 1 in the elu op's order of rounding
+  return _mm512_sub_ps(_mm512_add_ps(_mm512_max_ps(v, zero), Eigen::internal::pexp(_mm512_min_ps(v, zero))),
+                       _mm512_set1_ps(1.0f));
+}
+
+template <Epilogue epilogue>
+inline __m512 finish(__m512 v) {
+  if constexpr (epilogue == Epilogue::kElu) return elu(v);
+  return v;
+}
+
+template <Start start, Epilogue epilogue>
 inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, float* c, Eigen::Index ldc,
                          int rows, int cols, const float* bias) {
   __m512 acc[kMr][2];
@@ -151,8 +166,8 @@ inline void micro_kernel(int kc, const float* __restrict ap, const float* __rest
       base0 = _mm512_maskz_loadu_ps(m0, p);
       base1 = _mm512_maskz_loadu_ps(m1, p + 16);
     }
-    _mm512_mask_storeu_ps(p, m0, _mm512_add_ps(base0, acc[r][0]));
-    _mm512_mask_storeu_ps(p + 16, m1, _mm512_add_ps(base1, acc[r][1]));
+    _mm512_mask_storeu_ps(p, m0, finish<epilogue>(_mm512_add_ps(base0, acc[r][0])));
+    _mm512_mask_storeu_ps(p + 16, m1, finish<epilogue>(_mm512_add_ps(base1, acc[r][1])));
   }
 }
 
@@ -168,8 +183,25 @@ inline std::pair<int, int> share(int count, int part, int parts) {
   return {std::min(count, part * chunk), std::min(count, (part + 1) * chunk)};
 }
 
+// One micro-kernel call with the start and epilogue as compile-time choices.
+inline void run_tile(Start start, Epilogue epilogue, int kc, const float* ap, const float* bp, float* c,
+                     Eigen::Index ldc, int rows, int cols, const float* bias) {
+  if (epilogue == Epilogue::kElu) {
+    switch (start) {
+      case Start::kStore: return micro_kernel<Start::kStore, Epilogue::kElu>(kc, ap, bp, c, ldc, rows, cols, bias);
+      case Start::kAdd: return micro_kernel<Start::kAdd, Epilogue::kElu>(kc, ap, bp, c, ldc, rows, cols, bias);
+      case Start::kBias: return micro_kernel<Start::kBias, Epilogue::kElu>(kc, ap, bp, c, ldc, rows, cols, bias);
+    }
+  }
+  switch (start) {
+    case Start::kStore: return micro_kernel<Start::kStore, Epilogue::kNone>(kc, ap, bp, c, ldc, rows, cols, bias);
+    case Start::kAdd: return micro_kernel<Start::kAdd, Epilogue::kNone>(kc, ap, bp, c, ldc, rows, cols, bias);
+    case Start::kBias: return micro_kernel<Start::kBias, Epilogue::kNone>(kc, ap, bp, c, ldc, rows, cols, bias);
+  }
+}
+
 void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
-                 bool accumulate, const float* bias) {
+                 bool accumulate, const float* bias, Epilogue epilogue) {
   const Eigen::Index m = c.rows, n = c.cols;
   const Eigen::Index depth_total = op_a == Op::kNone ? a.cols : a.rows;
   const int panels = int((n + kNr - 1) / kNr);
@@ -183,6 +215,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
   for (Eigen::Index depth = 0; depth < depth_total; depth += kKc) {
     const int kc = int(std::min<Eigen::Index>(kKc, depth_total - depth));
     const Start start = accumulate || depth > 0 ? Start::kAdd : bias != nullptr ? Start::kBias : Start::kStore;
+    const Epilogue last = depth + kc == depth_total ? epilogue : Epilogue::kNone;  // only on finished entries
     auto pack_panels = [&](int part, int parts) {
       const auto [begin, end] = share(panels, part, parts);
       for (int p = begin; p < end; ++p) {
@@ -200,13 +233,9 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
         for (int p = 0; p < panels; ++p) {
           const Eigen::Index col = Eigen::Index(p) * kNr;
           const float* panel = bp + std::size_t(p) * kKc * kNr;
-          float* tile = c.data + row * c.stride + col;
           const int cols = int(std::min<Eigen::Index>(kNr, n - col));
-          switch (start) {
-            case Start::kStore: micro_kernel<Start::kStore>(kc, ap, panel, tile, c.stride, rows, cols, nullptr); break;
-            case Start::kAdd: micro_kernel<Start::kAdd>(kc, ap, panel, tile, c.stride, rows, cols, nullptr); break;
-            case Start::kBias: micro_kernel<Start::kBias>(kc, ap, panel, tile, c.stride, rows, cols, bias + col); break;
-          }
+          run_tile(start, last, kc, ap, panel, c.data + row * c.stride + col, c.stride, rows, cols,
+                   bias != nullptr ? bias + col : nullptr);
         }
       }
     };
@@ -230,7 +259,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
 
 template <class T>
 void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
-          MatrixView<T> c, bool accumulate, const T* bias) {
+          MatrixView<T> c, bool accumulate, const T* bias, Epilogue epilogue) {
   const Eigen::Index m = op_a == Op::kNone ? a.rows : a.cols;
   const Eigen::Index depth = op_a == Op::kNone ? a.cols : a.rows;
   const Eigen::Index depth_b = op_b == Op::kNone ? b.rows : b.cols;
@@ -240,17 +269,17 @@ void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identi
 #if defined(__AVX512F__)
   if constexpr (std::is_same_v<T, float>) {
     if (depth > 0 && n >= 16 && double(m) * double(n) * double(depth) >= kMinMacs) {
-      packed_gemm(a, op_a, b, op_b, c, accumulate, bias);
+      packed_gemm(a, op_a, b, op_b, c, accumulate, bias, epilogue);
       return;
     }
   }
 #endif
-  eigen_gemm(a, op_a, b, op_b, c, accumulate, bias);
+  eigen_gemm(a, op_a, b, op_b, c, accumulate, bias, epilogue);
 }
 
 template void gemm<float>(MatrixView<const float>, Op, MatrixView<const float>, Op, MatrixView<float>, bool,
-                          const float*);
+                          const float*, Epilogue);
 template void gemm<double>(MatrixView<const double>, Op, MatrixView<const double>, Op, MatrixView<double>, bool,
-                           const double*);
+                           const double*, Epilogue);
 
 }  // namespace ho2::detail

@@ -71,11 +71,23 @@ BasicMlp<T>::BasicMlp(BasicParameterSet<T>& params, const std::string& name, int
 }
 
 template <class T>
+BasicVar<T> BasicLinear<T>::with_elu(BasicVar<T> x) const {
+  BasicTape<T>& tape = *x.tape;
+  return linear_elu(x, tape.param(*weight_), tape.param(*bias_));
+}
+
+template <class T>
 BasicVar<T> BasicMlp<T>::operator()(BasicVar<T> x) const {
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    x = layers_[i](x);
-    if (i + 1 == layers_.size() && !options_.activate_final) break;
-    x = (i == 0 && norm_) ? norm_->with_tanh(x) : activate(x, options_.activation);
+    const BasicLinear<T>& layer = layers_[i];
+    if (i + 1 == layers_.size() && !options_.activate_final)
+      x = layer(x);
+    else if (i == 0 && norm_)
+      x = norm_->with_tanh(layer(x));
+    else if (options_.activation == Activation::Elu)
+      x = layer.with_elu(x);  // one fused node
+    else
+      x = activate(layer(x), options_.activation);
   }
   return x;
 }

@@ -5,6 +5,7 @@
 #include "ho2/ad/parallel.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace ho2 {
 namespace {
@@ -12,19 +13,21 @@ namespace {
 using detail::Op;
 using detail::view;
 
-// Gradients of y = a b: da += g b^T, db += a^T g.
+// Gradients of y = a b (inputs 0 and 1 of node n) for the gradient g at y:
+// da += g b^T, db += a^T g.
 template <class T>
-void product_backward(BasicTape<T>& tape, const detail::Node<T>& n) {
+void product_backward(BasicTape<T>& tape, const detail::Node<T>& n, const MatrixT<T>& g) {
   const int a = n.inputs[0], b = n.inputs[1];
   if (tape.node(a).requires_grad)
-    detail::gemm(view(n.grad), Op::kNone, view(tape.value(b)), Op::kTranspose, view(tape.grad_buffer(a)), true);
+    detail::gemm(view(g), Op::kNone, view(tape.value(b)), Op::kTranspose, view(tape.grad_buffer(a)), true);
   if (tape.node(b).requires_grad)
-    detail::gemm(view(tape.value(a)), Op::kTranspose, view(n.grad), Op::kNone, view(tape.grad_buffer(b)), true);
+    detail::gemm(view(tape.value(a)), Op::kTranspose, view(g), Op::kNone, view(tape.grad_buffer(b)), true);
 }
 
 template <class T>
 void matmul_backward(BasicTape<T>& tape, int id) {
-  product_backward(tape, tape.node(id));
+  const detail::Node<T>& n = tape.node(id);
+  product_backward(tape, n, n.grad);
 }
 
 template <class T>
@@ -44,9 +47,24 @@ void add_bias_backward(BasicTape<T>& tape, int id) {
 template <class T>
 void linear_backward(BasicTape<T>& tape, int id) {
   const detail::Node<T>& n = tape.node(id);
-  product_backward(tape, n);
+  product_backward(tape, n, n.grad);
   const int b = n.inputs[2];
   if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.grad.colwise().sum();
+}
+
+// y = elu(x W + b) keeps only y: elu'(v) is 1 for v > 0 and exp(v) = y + 1 otherwise,
+// so the gradient at the pre-activation is g * (min(y, 0) + 1) (aux: that matrix).
+template <class T>
+void linear_elu_backward(BasicTape<T>& tape, int id) {
+  detail::Node<T>& n = tape.node(id);
+  n.aux.resize(n.grad.rows(), n.grad.cols());
+  detail::parallel_rows(n.grad.rows(), n.grad.cols(), [&](Eigen::Index s, Eigen::Index c) {
+    n.aux.middleRows(s, c).array() =
+        n.grad.middleRows(s, c).array() * (n.value.middleRows(s, c).array().min(T(0)) + T(1));
+  });
+  product_backward(tape, n, n.aux);
+  const int b = n.inputs[2];
+  if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.aux.colwise().sum();
 }
 
 template <class T>
@@ -85,20 +103,32 @@ BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b) {
   return tape.last();
 }
 
+// x W + b, with the epilogue applied as the product is stored (one output pass).
 template <class T>
-BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b) {
+BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue epilogue,
+                  detail::BackwardFn<T> backward, const char* name) {
   BasicTape<T>& tape = *x.tape;
-  if (w.tape != x.tape || b.tape != x.tape) throw std::invalid_argument("ad: linear: Vars on different tapes");
+  if (w.tape != x.tape || b.tape != x.tape) throw std::invalid_argument(std::string("ad: ") + name + ": Vars on different tapes");
   const MatrixT<T>& xv = tape.value(x.id);
   const MatrixT<T>& wv = tape.value(w.id);
   const MatrixT<T>& bv = tape.value(b.id);
-  if (xv.cols() != wv.rows()) throw std::invalid_argument("ad: linear: inner dimensions differ");
-  if (bv.rows() != 1 || bv.cols() != wv.cols()) throw std::invalid_argument("ad: linear: bias must be 1 x cols(w)");
-  detail::Node<T>& n = tape.push_node(&linear_backward<T>, {x.id, w.id, b.id});
+  if (xv.cols() != wv.rows()) throw std::invalid_argument(std::string("ad: ") + name + ": inner dimensions differ");
+  if (bv.rows() != 1 || bv.cols() != wv.cols())
+    throw std::invalid_argument(std::string("ad: ") + name + ": bias must be 1 x cols(w)");
+  detail::Node<T>& n = tape.push_node(backward, {x.id, w.id, b.id});
   n.value.resize(xv.rows(), wv.cols());
-  // The bias enters where the product is stored: one pass over the output.
-  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, bv.data());
+  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, bv.data(), epilogue);
   return tape.last();
+}
+
+template <class T>
+BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b) {
+  return dense(x, w, b, detail::Epilogue::kNone, &linear_backward<T>, "linear");
+}
+
+template <class T>
+BasicVar<T> linear_elu(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b) {
+  return dense(x, w, b, detail::Epilogue::kElu, &linear_elu_backward<T>, "linear_elu");
 }
 
 template <class T>
@@ -113,6 +143,7 @@ BasicVar<T> transpose(BasicVar<T> x) {
   template BasicVar<T> matmul(BasicVar<T>, BasicVar<T>);     \
   template BasicVar<T> add_bias(BasicVar<T>, BasicVar<T>);   \
   template BasicVar<T> linear(BasicVar<T>, BasicVar<T>, BasicVar<T>); \
+  template BasicVar<T> linear_elu(BasicVar<T>, BasicVar<T>, BasicVar<T>); \
   template BasicVar<T> transpose(BasicVar<T>);
 HO2_INSTANTIATE(float)
 HO2_INSTANTIATE(double)

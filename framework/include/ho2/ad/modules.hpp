@@ -26,6 +26,8 @@ class BasicLinear {
   BasicLinear(BasicParameterSet<T>& params, const std::string& name, int in, int out, Rng& rng);
   // Applies the layer to an N x in Var.
   BasicVar<T> operator()(BasicVar<T> x) const;
+  // elu of the layer's output, as one fused node (linear_elu).
+  BasicVar<T> with_elu(BasicVar<T> x) const;
   // The in x out weight.
   BasicParameter<T>& weight() const { return *weight_; }
   // The 1 x out bias.

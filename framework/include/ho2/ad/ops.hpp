@@ -28,6 +28,9 @@ template <class T> BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b);
 // The dense layer x W + b (x R x in, W in x out, b 1 x out) as one node: same
 // values and gradients as add_bias(matmul(x, W), b), one output pass fewer.
 template <class T> BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b);
+// elu(x W + b) as one node, the activation applied as the product is stored and the
+// backward reading the output only: same values and gradients as elu(linear(x, W, b)).
+template <class T> BasicVar<T> linear_elu(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b);
 // Transpose.
 template <class T> BasicVar<T> transpose(BasicVar<T> x);
 
