@@ -52,16 +52,29 @@ constexpr int kKc = 256;  // depth block: a packed strip of A is kMr * kKc float
 // costs more than it saves and Eigen's kernels are used.
 constexpr double kMinMacs = double(1 << 16);
 
+// One line of a packed strip or panel: count values, then zeros up to width.
+template <int width>
+[[gnu::always_inline]] inline void copy_padded(const float* src, int count, float* dst) {
+  int i = 0;
+  for (; i < count; ++i) dst[i] = src[i];
+  for (; i < width; ++i) dst[i] = 0.0f;
+}
+
+// Lane `lane` of a packed strip or panel (dst[k * width + lane] for k in [k0, kc)):
+// src[k], or zeros for a lane past the matrix (src null).
+template <int width>
+[[gnu::always_inline]] inline void scatter_lane(const float* src, int k0, int kc, float* dst, int lane) {
+  if (src == nullptr) {
+    for (int k = k0; k < kc; ++k) dst[k * width + lane] = 0.0f;
+    return;
+  }
+  for (int k = k0; k < kc; ++k) dst[k * width + lane] = src[k];
+}
+
 // ap[k * kMr + r] = op(A)(row + r, depth + k), rows past `rows` zero.
 void pack_a(MatrixView<const float> a, Op op, Eigen::Index row, int rows, Eigen::Index depth, int kc, float* ap) {
   if (op == Op::kTranspose) {
-    for (int k = 0; k < kc; ++k) {
-      const float* src = a.data + (depth + k) * a.stride + row;
-      float* dst = ap + k * kMr;
-      int r = 0;
-      for (; r < rows; ++r) dst[r] = src[r];
-      for (; r < kMr; ++r) dst[r] = 0.0f;
-    }
+    for (int k = 0; k < kc; ++k) copy_padded<kMr>(a.data + (depth + k) * a.stride + row, rows, ap + k * kMr);
     return;
   }
   int k0 = 0;
@@ -83,36 +96,19 @@ void pack_a(MatrixView<const float> a, Op op, Eigen::Index row, int rows, Eigen:
       }
     }
   }
-  for (int r = 0; r < kMr; ++r) {
-    if (r >= rows) {
-      for (int k = k0; k < kc; ++k) ap[k * kMr + r] = 0.0f;
-      continue;
-    }
-    const float* src = a.data + (row + r) * a.stride + depth;
-    for (int k = k0; k < kc; ++k) ap[k * kMr + r] = src[k];
-  }
+  for (int r = 0; r < kMr; ++r)
+    scatter_lane<kMr>(r < rows ? a.data + (row + r) * a.stride + depth : nullptr, k0, kc, ap, r);
 }
 
 // bp[k * kNr + j] = op(B)(depth + k, col + j), columns past `cols` zero.
 void pack_b(MatrixView<const float> b, Op op, Eigen::Index col, int cols, Eigen::Index depth, int kc, float* bp) {
   if (op == Op::kNone) {
-    for (int k = 0; k < kc; ++k) {
-      const float* src = b.data + (depth + k) * b.stride + col;
-      float* dst = bp + k * kNr;
-      int j = 0;
-      for (; j < cols; ++j) dst[j] = src[j];
-      for (; j < kNr; ++j) dst[j] = 0.0f;
-    }
+    for (int k = 0; k < kc; ++k) copy_padded<kNr>(b.data + (depth + k) * b.stride + col, cols, bp + k * kNr);
     return;
   }
-  for (int j = 0; j < kNr; ++j) {
-    if (j < cols) {
-      const float* src = b.data + (col + j) * b.stride + depth;  // op(B)(k, j) = B(j, k)
-      for (int k = 0; k < kc; ++k) bp[k * kNr + j] = src[k];
-    } else {
-      for (int k = 0; k < kc; ++k) bp[k * kNr + j] = 0.0f;
-    }
-  }
+  // op(B)(k, j) = B(j, k): column j of the panel is row col + j of B
+  for (int j = 0; j < kNr; ++j)
+    scatter_lane<kNr>(j < cols ? b.data + (col + j) * b.stride + depth : nullptr, 0, kc, bp, j);
 }
 
 // How a tile of C starts: overwritten, added to, or overwritten by bias + product.
