@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -202,10 +203,14 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
   const Eigen::Index depth_total = op_a == Op::kNone ? a.cols : a.rows;
   const int panels = int((n + kNr - 1) / kNr);
   const int strips = int((m + kMr - 1) / kMr);
+  // Panels start on a cache line: the kernel's two vector loads per step must not
+  // straddle lines (std::vector guarantees only 16-byte alignment).
   std::vector<float>& buffer = panel_buffer();
-  const std::size_t need = std::size_t(panels) * kKc * kNr;
+  constexpr std::size_t kLine = 64 / sizeof(float);
+  const std::size_t need = std::size_t(panels) * kKc * kNr + kLine;
   if (buffer.size() < need) buffer.resize(need);
-  float* bp = buffer.data();
+  const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
+  float* bp = buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
   const double macs = double(m) * double(n) * double(depth_total);
   const int threads = omp_in_parallel() || macs < 64.0 * kMinMacs ? 1 : std::min(Eigen::nbThreads(), strips);
   for (Eigen::Index depth = 0; depth < depth_total; depth += kKc) {
