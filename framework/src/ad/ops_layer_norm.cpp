@@ -12,7 +12,7 @@ namespace {
 
 using Eigen::Index;
 
-// Node data: aux = xhat, aux2 = 1 / sqrt(var + eps) per row, i0 = 1 when tanh
+// Node data: aux = xhat, aux2 = [1 / sqrt(var + eps), mean] per row, i0 = 1 when tanh
 // follows (value = tanh(xhat * gain + bias)); aux3 = backward scratch holding
 // dL/d(xhat * gain + bias) = g * (1 - value^2) for the tanh form.
 //
@@ -68,27 +68,29 @@ BasicVar<T> layer_norm_node(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, T
     else
       n.value.row(i).array() = affine;
   };
+  // Row statistics first, for all rows of a block, then the outputs: each row's two
+  // reductions are a chain of dependent adds, and rows taken one at a time left
+  // those chains exposed (a third of this op's time).
+  n.aux2.resize(xv.rows(), 2);  // rstd (read by the backward), mean
+  auto statistics = [&](Index s, Index c) {
+    for (Index i = s; i < s + c; ++i) n.aux2(i, 1) = xv.row(i).sum() * inv_cols;
+    for (Index i = s; i < s + c; ++i)
+      n.aux2(i, 0) = T(1) / std::sqrt((xv.row(i).array() - n.aux2(i, 1)).square().sum() * inv_cols + eps);
+  };
   if (!n.requires_grad) {
     // No backward (target networks, actors): one write pass, no xhat kept.
     detail::parallel_rows(xv.rows(), xv.cols(), [&](Index s, Index c) {
-      for (Index i = s; i < s + c; ++i) {
-        const auto row = xv.row(i).array();
-        const T mu = row.sum() * inv_cols;
-        const T rstd = T(1) / std::sqrt((row - mu).square().sum() * inv_cols + eps);
-        finish(i, (row - mu) * (rstd * g_row) + b_row);
-      }
+      statistics(s, c);
+      for (Index i = s; i < s + c; ++i)
+        finish(i, (xv.row(i).array() - n.aux2(i, 1)) * (n.aux2(i, 0) * g_row) + b_row);
     });
     return tape.last();
   }
   n.aux.resize(xv.rows(), xv.cols());
-  n.aux2.resize(xv.rows(), 1);
   detail::parallel_rows(xv.rows(), xv.cols(), [&](Index s, Index c) {
+    statistics(s, c);
     for (Index i = s; i < s + c; ++i) {
-      const T mu = xv.row(i).sum() * inv_cols;
-      n.aux.row(i).array() = xv.row(i).array() - mu;
-      const T rstd = T(1) / std::sqrt(n.aux.row(i).squaredNorm() * inv_cols + eps);
-      n.aux2(i, 0) = rstd;
-      n.aux.row(i) *= rstd;
+      n.aux.row(i).array() = (xv.row(i).array() - n.aux2(i, 1)) * n.aux2(i, 0);
       finish(i, n.aux.row(i).array() * g_row + b_row);
     }
   });
