@@ -103,6 +103,8 @@ BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b) {
   return tape.last();
 }
 
+namespace {
+
 // x W + b, with the epilogue applied as the product is stored (one output pass).
 template <class T>
 BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue epilogue,
@@ -120,6 +122,8 @@ BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue 
   detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, bv.data(), epilogue);
   return tape.last();
 }
+
+}  // namespace
 
 template <class T>
 BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b) {
