@@ -52,6 +52,8 @@ constexpr int kKc = 256;  // depth block: a packed strip of A is kMr * kKc float
 // Below this many multiply-adds, or for outputs narrower than one vector, packing
 // costs more than it saves and Eigen's kernels are used.
 constexpr double kMinMacs = double(1 << 16);
+// Below this many, one thread: a fork/join and the shared panel costs more.
+constexpr double kMinParallelMacs = 64.0 * kMinMacs;
 
 // One line of a packed strip or panel: count values, then zeros up to width.
 template <int width>
@@ -115,8 +117,6 @@ void pack_b(MatrixView<const float> b, Op op, Eigen::Index col, int cols, Eigen:
 // How a tile of C starts: overwritten, added to, or overwritten by bias + product.
 enum class Start { kStore, kAdd, kBias };
 
-// C tile (rows x cols of a kMr x kNr tile at c) = or += the packed strips' product;
-// with Start::kBias, bias points at the tile's first column of the bias row.
 // Eigen's vectorised exp, so that the fused ELU equals the elu op's values bit for bit.
 inline __m512 elu(__m512 v) {
   const __m512 zero = _mm512_setzero_ps();
@@ -131,6 +131,8 @@ inline __m512 finish(__m512 v) {
   return v;
 }
 
+// C tile (rows x cols of a kMr x kNr tile at c) = or += the packed strips' product;
+// with Start::kBias, bias points at the tile's first column of the bias row.
 template <Start start, Epilogue epilogue>
 inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, float* c, Eigen::Index ldc,
                          int rows, int cols, const float* bias) {
@@ -212,7 +214,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
   const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
   float* bp = buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
   const double macs = double(m) * double(n) * double(depth_total);
-  const int threads = omp_in_parallel() || macs < 64.0 * kMinMacs ? 1 : std::min(Eigen::nbThreads(), strips);
+  const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : std::min(Eigen::nbThreads(), strips);
   for (Eigen::Index depth = 0; depth < depth_total; depth += kKc) {
     const int kc = int(std::min<Eigen::Index>(kKc, depth_total - depth));
     const Start start = accumulate || depth > 0 ? Start::kAdd : bias != nullptr ? Start::kBias : Start::kStore;

@@ -1,10 +1,9 @@
 #pragma once
 // The tape's matrix product: C = op(A) op(B) (+ C), op = identity or transpose, on
 // row-major blocks. Single precision on an AVX-512 build runs a packed register-tile
-// kernel (a 12 x 32 tile of C in 24 vector registers; about 1.4x the throughput of
-// Eigen 3.4's 48 x 4 product kernel on the learner's 256-wide layers, see
-// framework/bench/bench_autodiff.cpp). Double precision, other CPUs and tiny products
-// go through Eigen. Either way the result does not depend on the thread count: every
+// kernel (a 12 x 32 tile of C in 24 vector registers; 190-194 GFLOP/s on 512 x 256 x
+// 256 against 95-135 for Eigen 3.4's 48 x 4 kernel on one core, README "Benchmarks").
+// Double precision, other CPUs and tiny products go through Eigen. Either way the result does not depend on the thread count: every
 // entry of C is summed in the same order by one thread.
 #include "ho2/ad/tape.hpp"
 
@@ -28,15 +27,6 @@ template <class T>
 MatrixView<T> view(MatrixT<T>& m) {
   return {m.data(), m.rows(), m.cols(), m.cols()};
 }
-template <class T>
-MatrixView<const T> middle_rows(const MatrixT<T>& m, Eigen::Index begin, Eigen::Index count) {
-  return {m.data() + begin * m.cols(), count, m.cols(), m.cols()};
-}
-template <class T>
-MatrixView<T> middle_rows(MatrixT<T>& m, Eigen::Index begin, Eigen::Index count) {
-  return {m.data() + begin * m.cols(), count, m.cols(), m.cols()};
-}
-
 enum class Op { kNone, kTranspose };
 
 // What the product's store applies to every finished entry of c.
