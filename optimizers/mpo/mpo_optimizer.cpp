@@ -216,10 +216,11 @@ void MpoOptimizer::evaluate_block(int j, Tape& tape) {
   const int R1 = static_cast<int>(rows_.observations.rows());
   tape.clear();
   const auto first = static_cast<std::size_t>(j) * R1;
-  const Var q = (*target_critic_)(tape.constant(rows_.observations),
-                                  tape.constant_expr(sample_action_.middleRows(static_cast<Eigen::Index>(first), R1)),
-                                  std::span<const int>(sample_option_).subspan(first, static_cast<std::size_t>(R1)),
-                                  std::span<const int>(sample_task_).subspan(first, static_cast<std::size_t>(R1)));
+  const Var actions = tape.constant_expr(sample_action_.middleRows(static_cast<Eigen::Index>(first), R1));
+  const Var q = target_critic_->from_state_share(
+      tape.constant_ref(*state_share_), actions,
+      std::span<const int>(sample_option_).subspan(first, static_cast<std::size_t>(R1)),
+      std::span<const int>(sample_task_).subspan(first, static_cast<std::size_t>(R1)));
   sample_q_.col(j) = tape.value(q).col(0);
 }
 
@@ -229,7 +230,8 @@ void MpoOptimizer::evaluate_block(int j, Tape& tape) {
 // per-state mean is the bootstrap value E_pi Q_target.
 //
 // The work goes one draw j at a time: block j's samples belong to states
-// 0 .. R1 - 1 in order, so it reads the observations as they are (no gather), and
+// 0 .. R1 - 1 in order, so every block reads the states' share of the critic's first
+// layer (computed once, not once per sample: BasicMlp::leading) as it is, and
 // its R1-row activations stay in cache instead of streaming N * R1-row matrices
 // through memory; every block has the same shape, so a tape's buffers are reused
 // without reallocation. The blocks are independent: with several kernel threads
@@ -251,6 +253,7 @@ void MpoOptimizer::sample_and_evaluate(const Matrix& mean, const Matrix& stddev,
     sample_tapes_.back()->set_requires_grad(false);
   }
   sample_q_.resize(R1, N);
+  state_share_ = &target_tape_.value(target_critic_->state_share(target_tape_.constant_ref(rows_.observations)));
   detail::parallel_items(N, workers, [&](int j, int worker) {
     Rng rng = step_streams.split(static_cast<std::uint64_t>(j));
     sample_block(j, mean, stddev, rng);

@@ -88,6 +88,7 @@ class MpoOptimizer final : public Optimizer {
   std::vector<int> sample_option_;    // N*R1
   std::vector<int> sample_task_;      // N*R1
   Matrix sample_action_;              // N*R1 x A
+  const Matrix* state_share_ = nullptr;  // on target_tape_: the target critic's state share (R1 x width)
   Matrix sample_q_;                   // R1 x N: Q_target(s_r, a_rj, o_rj)
   Matrix penalty_q_;                  // R1 x N: -||a - clip(a)||^2 (action penalty)
   std::vector<float> state_value_;    // R1: mean_j Q_target

@@ -19,16 +19,33 @@ BasicOptionCritic<T>::BasicOptionCritic(BasicParameterSet<T>& params, const Crit
 }
 
 template <class T>
-BasicVar<T> BasicOptionCritic<T>::operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
-                                             std::span<const int> task) const {
-  BasicTape<T>& tape = *observation.tape;
-  const Eigen::Index rows = observation.rows();
-  if (static_cast<Eigen::Index>(option.size()) != rows || static_cast<Eigen::Index>(task.size()) != rows)
+BasicVar<T> BasicOptionCritic<T>::action_inputs(BasicVar<T> action, std::span<const int> option,
+                                                std::span<const int> task) const {
+  const auto rows = static_cast<std::size_t>(action.rows());
+  if (option.size() != rows || task.size() != rows)
     throw std::invalid_argument("mpo critic: one option and one task per row needed");
   // tanh bounds the action input whatever the policy sampled (seed Table 3).
-  BasicVar<T> x = torso_(concat_cols({observation, tanh(action), one_hot(tape, option, num_options_)}));
+  return concat_cols({tanh(action), one_hot(*action.tape, option, num_options_)});
+}
+
+template <class T>
+BasicVar<T> BasicOptionCritic<T>::heads(BasicVar<T> x, std::span<const int> task) const {
   for (std::size_t i = 0; i + 1 < heads_.size(); ++i) x = elu(heads_[i](x, task));
   return heads_.back()(x, task);
+}
+
+template <class T>
+BasicVar<T> BasicOptionCritic<T>::operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
+                                             std::span<const int> task) const {
+  if (observation.rows() != action.rows()) throw std::invalid_argument("mpo critic: one action per observation needed");
+  return heads(torso_(concat_cols({observation, action_inputs(action, option, task)})), task);
+}
+
+template <class T>
+BasicVar<T> BasicOptionCritic<T>::from_state_share(BasicVar<T> share, BasicVar<T> action, std::span<const int> option,
+                                                   std::span<const int> task) const {
+  if (share.rows() != action.rows()) throw std::invalid_argument("mpo critic: one action per state share needed");
+  return heads(torso_.with_leading(action_inputs(action, option, task), share), task);
 }
 
 template class BasicOptionCritic<float>;

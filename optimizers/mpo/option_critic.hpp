@@ -32,7 +32,20 @@ class BasicOptionCritic {
   BasicVar<T> operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
                          std::span<const int> task) const;
 
+  // The same Q in two parts, for many actions and options at each state (the E-step's
+  // samples): state_share(observation) is the observation's share of the first layer
+  // (R x torso width, computed once per state), and from_state_share(share, action,
+  // option, task) finishes R rows whose row r belongs to share row r.
+  BasicVar<T> state_share(BasicVar<T> observation) const { return torso_.leading(observation); }
+  BasicVar<T> from_state_share(BasicVar<T> share, BasicVar<T> action, std::span<const int> option,
+                               std::span<const int> task) const;
+
  private:
+  // [tanh(action), one-hot(option)], the inputs after the observation, checked per row.
+  BasicVar<T> action_inputs(BasicVar<T> action, std::span<const int> option, std::span<const int> task) const;
+  // The task heads on the torso's output.
+  BasicVar<T> heads(BasicVar<T> x, std::span<const int> task) const;
+
   int num_options_;
   BasicMlp<T> torso_;
   std::vector<BasicMultiHeadLinear<T>> heads_;  // hidden head layers, then the output

@@ -1,12 +1,14 @@
 // The tape's matrix product (ho2/ad/gemm.hpp): the single-precision packed kernel and
 // the Eigen path against double-precision products, on shapes that hit every edge of
 // the 12 x 32 register tile and the 256-deep blocking, with and without transposes,
-// accumulating or starting from a bias row, on strided views; thread-count independence; the product ops wired through it.
+// accumulating or starting from a bias row or matrix, on strided views; thread-count
+// independence; the product ops wired through it.
 #include "ho2/ad/ad.hpp"
 #include "ho2/ad/gemm.hpp"
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ho2 {
@@ -44,7 +46,7 @@ TEST_CASE("gemm equals the double-precision product for every shape, transpose a
   for (const Shape s : kShapes) {
     for (Op op_a : {Op::kNone, Op::kTranspose}) {
       for (Op op_b : {Op::kNone, Op::kTranspose}) {
-        for (int mode : {0, 1, 2}) {  // c = product, c += product, c = bias + product
+        for (int mode : {0, 1, 2, 3}) {  // c = product, c += product, c = bias row / bias matrix + product
           const bool accumulate = mode == 1;
           CAPTURE(s.m);
           CAPTURE(s.n);
@@ -54,13 +56,14 @@ TEST_CASE("gemm equals the double-precision product for every shape, transpose a
           CAPTURE(mode);
           const Matrix a = stored(rng, op_a, s.m, s.k);
           const Matrix b = stored(rng, op_b, s.k, s.n);
-          const Matrix bias = random_float(rng, 1, s.n);
+          const Matrix bias = random_float(rng, mode == 3 ? s.m : 1, s.n);
           Matrix c = random_float(rng, s.m, s.n);
           MatrixD expected = applied(a, op_a) * applied(b, op_b);
           if (mode == 1) expected += c.cast<double>();
           if (mode == 2) expected.rowwise() += bias.cast<double>().row(0);
+          if (mode == 3) expected += bias.cast<double>();
           detail::gemm(detail::view(a), op_a, detail::view(b), op_b, detail::view(c), accumulate,
-                       mode == 2 ? bias.data() : nullptr);
+                       mode >= 2 ? bias.data() : nullptr, detail::Epilogue::kNone, mode == 3 ? s.n : 0);
           // float rounding of k products of numbers in [-1, 1]
           const double tolerance = 1e-6 * (s.k + 1);
           CHECK((c.cast<double>() - expected).cwiseAbs().maxCoeff() <= tolerance);
@@ -111,13 +114,16 @@ TEST_CASE("gemm rejects operands whose shapes do not match") {
 // in double (Eigen): values and every gradient.
 TEST_CASE("float matmul and linear agree with double values and gradients") {
   Rng rng(11);
-  const Matrix x = random_float(rng, 200, 70), w = random_float(rng, 70, 96), bias = random_float(rng, 1, 96);
+  const Matrix x = random_float(rng, 200, 70), w = random_float(rng, 70, 96);
   const Matrix g = random_float(rng, 200, 96);
-  for (bool with_bias : {false, true}) {
-    CAPTURE(with_bias);
-    Parameter px{"x", x, Matrix::Zero(200, 70)}, pw{"w", w, Matrix::Zero(70, 96)}, pb{"b", bias, Matrix::Zero(1, 96)};
+  for (int bias_rows : {0, 1, 200}) {  // matmul, linear with a bias row, linear with a bias matrix
+    CAPTURE(bias_rows);
+    const bool with_bias = bias_rows > 0;
+    const Matrix bias = random_float(rng, std::max(bias_rows, 1), 96);
+    Parameter px{"x", x, Matrix::Zero(200, 70)}, pw{"w", w, Matrix::Zero(70, 96)},
+        pb{"b", bias, Matrix::Zero(bias.rows(), 96)};
     ParameterD dx{"x", x.cast<double>(), MatrixD::Zero(200, 70)}, dw{"w", w.cast<double>(), MatrixD::Zero(70, 96)},
-        db{"b", bias.cast<double>(), MatrixD::Zero(1, 96)};
+        db{"b", bias.cast<double>(), MatrixD::Zero(bias.rows(), 96)};
     Tape tape;
     TapeD tape_d;
     const Var y = with_bias ? linear(tape.param(px), tape.param(pw), tape.param(pb)) : matmul(tape.param(px), tape.param(pw));

@@ -38,6 +38,44 @@ TEST_CASE("modules: parameter gradients of an Mlp") {
   }
 }
 
+// The split evaluation (a shared leading part of the input, the rest per row) is the
+// network on the whole input: values to rounding, and the same parameter gradients,
+// for the paper's torso (layer norm first layer) and a plain elu network; one shared
+// row per three evaluated rows, as the E-step's samples share a state.
+TEST_CASE("modules: Mlp leading / with_leading equals the network on the concatenated input") {
+  Rng rng(24);
+  for (bool norm : {true, false}) {
+    CAPTURE(norm);
+    ParameterSetD params;
+    MlpD mlp(params, "mlp", 5, {6, 4, 2}, rng, {.layer_norm_tanh_first = norm});
+    const MatrixD u = random_matrix(rng, 2, 3), v = random_matrix(rng, 6, 2), g = random_matrix(rng, 6, 2);
+    const std::vector<int> state{0, 1, 0, 1, 0, 1};
+    MatrixD whole(6, 5);
+    for (int r = 0; r < 6; ++r) whole.row(r) << u.row(state[r]), v.row(r);
+    TapeD tape;
+    params.zero_grad();
+    const VarD full = mlp(tape.constant(whole));
+    tape.backward(sum(full * tape.constant(g)));
+    std::vector<MatrixD> full_grads;
+    for (const ParameterD& p : params) full_grads.push_back(p.grad);
+    TapeD split_tape;
+    params.zero_grad();
+    const VarD share = gather_rows(mlp.leading(split_tape.constant(u)), state);
+    const VarD split = mlp.with_leading(split_tape.constant(v), share);
+    CHECK((split_tape.value(split) - tape.value(full)).cwiseAbs().maxCoeff() < 1e-12);
+    split_tape.backward(sum(split * split_tape.constant(g)));
+    std::size_t i = 0;
+    for (const ParameterD& p : params) {
+      INFO(p.name);
+      CHECK((p.grad - full_grads[i++]).cwiseAbs().maxCoeff() < 1e-12);
+    }
+    check_gradients("Mlp with_leading", {u, v},
+                    [&](TapeD&, std::span<const VarD> x) { return mlp.with_leading(x[1], gather_rows(mlp.leading(x[0]), state)); },
+                    {.rtol = 1e-4, .atol = 1e-6});
+    CHECK_THROWS_AS(mlp.leading(tape.constant(random_matrix(rng, 2, 6))), std::invalid_argument);
+  }
+}
+
 TEST_CASE("modules: input gradients (Linear, LayerNorm, Mlp, MultiHeadLinear)") {
   Rng rng(22);
   ParameterSetD params;

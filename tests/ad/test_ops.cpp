@@ -98,6 +98,12 @@ TEST_CASE("matmul, add_bias, linear, linear_elu, transpose: gradients") {
                     [](TapeD&, Inputs v) { return linear(v[0], v[1], v[2]); });
     check_gradients("linear_elu", {random_matrix(rng, m, k), random_matrix(rng, k, n), random_matrix(rng, 1, n)},
                     [](TapeD&, Inputs v) { return linear_elu(v[0], v[1], v[2]); });
+    // A bias matrix (one bias row per input row).
+    check_gradients("linear, bias matrix", {random_matrix(rng, m, k), random_matrix(rng, k, n), random_matrix(rng, m, n)},
+                    [](TapeD&, Inputs v) { return linear(v[0], v[1], v[2]); });
+    check_gradients("linear_elu, bias matrix",
+                    {random_matrix(rng, m, k), random_matrix(rng, k, n), random_matrix(rng, m, n)},
+                    [](TapeD&, Inputs v) { return linear_elu(v[0], v[1], v[2]); });
     check_gradients("transpose", {random_matrix(rng, m, n)}, [](TapeD&, Inputs v) { return transpose(v[0]); });
     // The fused layer is the product plus the bias, to rounding.
     const MatrixD x = random_matrix(rng, m, k), w = random_matrix(rng, k, n), b = random_matrix(rng, 1, n);
@@ -106,6 +112,8 @@ TEST_CASE("matmul, add_bias, linear, linear_elu, transpose: gradients") {
     CHECK((fused - ((x * w).rowwise() + b.row(0))).cwiseAbs().maxCoeff() < 1e-12);
     const MatrixD fused_elu = t.value(linear_elu(t.constant(x), t.constant(w), t.constant(b)));
     CHECK((fused_elu - t.value(elu(t.constant(fused)))).cwiseAbs().maxCoeff() < 1e-12);
+    const MatrixD bm = random_matrix(rng, m, n);
+    CHECK((t.value(linear(t.constant(x), t.constant(w), t.constant(bm))) - (x * w + bm)).cwiseAbs().maxCoeff() < 1e-12);
   }
   TapeD tape;
   CHECK_THROWS_AS(matmul(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
@@ -116,6 +124,9 @@ TEST_CASE("matmul, add_bias, linear, linear_elu, transpose: gradients") {
   CHECK_THROWS_AS(linear_elu(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(3, 2)), tape.constant(MatrixD::Ones(1, 3))),
                   std::invalid_argument);
   CHECK_THROWS_AS(add_bias(tape.constant(MatrixD::Ones(2, 3)), tape.constant(MatrixD::Ones(2, 3))), std::invalid_argument);
+  // A bias with neither one row nor one row per input row.
+  CHECK_THROWS_AS(linear(tape.constant(MatrixD::Ones(4, 3)), tape.constant(MatrixD::Ones(3, 2)), tape.constant(MatrixD::Ones(2, 2))),
+                  std::invalid_argument);
 }
 
 TEST_CASE("reductions: gradients and values") {
@@ -205,6 +216,40 @@ TEST_CASE("layer_norm: gradients and normalisation") {
       no_grad.value(layer_norm_tanh(no_grad.constant(x), no_grad.param(gain), no_grad.constant(bias)));
   CHECK((fused - recorded.array().tanh().matrix()).cwiseAbs().maxCoeff() < 1e-12);
   CHECK((fused_plain - recorded.array().tanh().matrix()).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+// Single precision (the AVX-512 row kernels where built) against double, on widths
+// below, at and above the 16-lane vector and its 64-wide unrolling, recording (xhat
+// kept) and not: values, and the gradients that use the kept statistics.
+TEST_CASE("float layer_norm and layer_norm_tanh agree with double") {
+  Rng rng(15);
+  for (int cols : {5, 16, 64, 100, 256, 263}) {
+    CAPTURE(cols);
+    const MatrixD x = random_matrix(rng, 7, cols, -3, 3), gain = random_matrix(rng, 1, cols),
+                  bias = random_matrix(rng, 1, cols), g = random_matrix(rng, 7, cols);
+    for (bool then_tanh : {false, true}) {
+      for (bool recording : {false, true}) {
+        CAPTURE(then_tanh);
+        CAPTURE(recording);
+        Parameter px{"x", x.cast<float>(), Matrix::Zero(7, cols)}, pg{"g", gain.cast<float>(), Matrix::Zero(1, cols)};
+        ParameterD dx{"x", x, MatrixD::Zero(7, cols)}, dg{"g", gain, MatrixD::Zero(1, cols)};
+        Tape tape;
+        TapeD tape_d;
+        tape.set_requires_grad(recording);
+        const auto norm = [&](auto& t, auto xv, auto gv, auto bv) {
+          return then_tanh ? layer_norm_tanh(xv, gv, bv) : layer_norm(xv, gv, bv);
+        };
+        const Var y = norm(tape, tape.param(px), tape.param(pg), tape.constant(Matrix(bias.cast<float>())));
+        const VarD y_d = norm(tape_d, tape_d.param(dx), tape_d.param(dg), tape_d.constant(bias));
+        CHECK((tape.value(y).cast<double>() - tape_d.value(y_d)).cwiseAbs().maxCoeff() <= 2e-5);
+        if (!recording) continue;
+        tape.backward(sum(y * tape.constant(Matrix(g.cast<float>()))));
+        tape_d.backward(sum(y_d * tape_d.constant(g)));
+        CHECK((px.grad.cast<double>() - dx.grad).cwiseAbs().maxCoeff() <= 1e-4);
+        CHECK((pg.grad.cast<double>() - dg.grad).cwiseAbs().maxCoeff() <= 1e-4);
+      }
+    }
+  }
 }
 
 TEST_CASE("layout ops: gradients") {
@@ -317,6 +362,17 @@ TEST_CASE("tape: reuse without reallocation, no-grad mode, accumulation") {
   tape.set_requires_grad(true);
   tape.clear();
   CHECK_THROWS_AS(tape.backward(tape.constant(x)), std::invalid_argument);  // not 1 x 1
+
+  // constant_ref reads the matrix in place (no copy) and takes no gradient, while the
+  // parameter beside it does.
+  tape.clear();
+  const VarD ref = tape.constant_ref(x);
+  CHECK(tape.value(ref).data() == x.data());
+  CHECK(!tape.requires_grad(ref));
+  ParameterD w2{"w", w.value, {}};
+  tape.backward(sum(tanh(matmul(ref, tape.param(w2)))));
+  CHECK((w2.grad - w1.grad).norm() < 1e-12);
+  CHECK_THROWS(tape.grad(ref));
 }
 
 TEST_CASE("float instantiation matches double") {

@@ -28,12 +28,14 @@ using ConstMap = Eigen::Map<const MatrixT<T>, 0, Eigen::OuterStride<>>;
 
 template <class T>
 void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, MatrixView<T> c, bool accumulate,
-                const T* bias, Epilogue epilogue) {
+                const T* bias, Eigen::Index bias_stride, Epilogue epilogue) {
   const ConstMap<T> am(a.data, a.rows, a.cols, Eigen::OuterStride<>(a.stride));
   const ConstMap<T> bm(b.data, b.rows, b.cols, Eigen::OuterStride<>(b.stride));
   Map<T> cm(c.data, c.rows, c.cols, Eigen::OuterStride<>(c.stride));
-  if (!accumulate && bias != nullptr)
+  if (!accumulate && bias != nullptr && bias_stride == 0)
     cm.rowwise() = Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(bias, c.cols);
+  else if (!accumulate && bias != nullptr)
+    cm = ConstMap<T>(bias, c.rows, c.cols, Eigen::OuterStride<>(bias_stride));
   else if (!accumulate)
     cm.setZero();
   const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
@@ -132,10 +134,11 @@ inline __m512 finish(__m512 v) {
 }
 
 // C tile (rows x cols of a kMr x kNr tile at c) = or += the packed strips' product;
-// with Start::kBias, bias points at the tile's first column of the bias row.
+// with Start::kBias, bias points at the tile's first entry of the bias row (stride 0)
+// or of the bias matrix (stride: its row distance).
 template <Start start, Epilogue epilogue>
 inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, float* c, Eigen::Index ldc,
-                         int rows, int cols, const float* bias) {
+                         int rows, int cols, const float* bias, Eigen::Index bias_stride) {
   __m512 acc[kMr][2];
 #pragma GCC unroll 12
   for (int r = 0; r < kMr; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
@@ -164,6 +167,11 @@ inline void micro_kernel(int kc, const float* __restrict ap, const float* __rest
     if constexpr (start == Start::kAdd) {
       base0 = _mm512_maskz_loadu_ps(m0, p);
       base1 = _mm512_maskz_loadu_ps(m1, p + 16);
+    } else if constexpr (start == Start::kBias) {
+      if (bias_stride != 0) {
+        base0 = _mm512_maskz_loadu_ps(m0, bias + r * bias_stride);
+        base1 = _mm512_maskz_loadu_ps(m1, bias + r * bias_stride + 16);
+      }
     }
     _mm512_mask_storeu_ps(p, m0, finish<epilogue>(_mm512_add_ps(base0, acc[r][0])));
     _mm512_mask_storeu_ps(p + 16, m1, finish<epilogue>(_mm512_add_ps(base1, acc[r][1])));
@@ -184,23 +192,24 @@ inline std::pair<int, int> share(int count, int part, int parts) {
 
 // One micro-kernel call with the start and epilogue as compile-time choices.
 inline void run_tile(Start start, Epilogue epilogue, int kc, const float* ap, const float* bp, float* c,
-                     Eigen::Index ldc, int rows, int cols, const float* bias) {
+                     Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride) {
+  auto call = [&]<Start s, Epilogue e>() { micro_kernel<s, e>(kc, ap, bp, c, ldc, rows, cols, bias, bias_stride); };
   if (epilogue == Epilogue::kElu) {
     switch (start) {
-      case Start::kStore: return micro_kernel<Start::kStore, Epilogue::kElu>(kc, ap, bp, c, ldc, rows, cols, bias);
-      case Start::kAdd: return micro_kernel<Start::kAdd, Epilogue::kElu>(kc, ap, bp, c, ldc, rows, cols, bias);
-      case Start::kBias: return micro_kernel<Start::kBias, Epilogue::kElu>(kc, ap, bp, c, ldc, rows, cols, bias);
+      case Start::kStore: return call.template operator()<Start::kStore, Epilogue::kElu>();
+      case Start::kAdd: return call.template operator()<Start::kAdd, Epilogue::kElu>();
+      case Start::kBias: return call.template operator()<Start::kBias, Epilogue::kElu>();
     }
   }
   switch (start) {
-    case Start::kStore: return micro_kernel<Start::kStore, Epilogue::kNone>(kc, ap, bp, c, ldc, rows, cols, bias);
-    case Start::kAdd: return micro_kernel<Start::kAdd, Epilogue::kNone>(kc, ap, bp, c, ldc, rows, cols, bias);
-    case Start::kBias: return micro_kernel<Start::kBias, Epilogue::kNone>(kc, ap, bp, c, ldc, rows, cols, bias);
+    case Start::kStore: return call.template operator()<Start::kStore, Epilogue::kNone>();
+    case Start::kAdd: return call.template operator()<Start::kAdd, Epilogue::kNone>();
+    case Start::kBias: return call.template operator()<Start::kBias, Epilogue::kNone>();
   }
 }
 
 void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
-                 bool accumulate, const float* bias, Epilogue epilogue) {
+                 bool accumulate, const float* bias, Eigen::Index bias_stride, Epilogue epilogue) {
   const Eigen::Index m = c.rows, n = c.cols;
   const Eigen::Index depth_total = op_a == Op::kNone ? a.cols : a.rows;
   const int panels = int((n + kNr - 1) / kNr);
@@ -238,7 +247,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
           const float* panel = bp + std::size_t(p) * kKc * kNr;
           const int cols = int(std::min<Eigen::Index>(kNr, n - col));
           run_tile(start, last, kc, ap, panel, c.data + row * c.stride + col, c.stride, rows, cols,
-                   bias != nullptr ? bias + col : nullptr);
+                   bias != nullptr ? bias + row * bias_stride + col : nullptr, bias_stride);
         }
       }
     };
@@ -262,7 +271,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
 
 template <class T>
 void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
-          MatrixView<T> c, bool accumulate, const T* bias, Epilogue epilogue) {
+          MatrixView<T> c, bool accumulate, const T* bias, Epilogue epilogue, Eigen::Index bias_stride) {
   const Eigen::Index m = op_a == Op::kNone ? a.rows : a.cols;
   const Eigen::Index depth = op_a == Op::kNone ? a.cols : a.rows;
   const Eigen::Index depth_b = op_b == Op::kNone ? b.rows : b.cols;
@@ -272,17 +281,17 @@ void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identi
 #if defined(__AVX512F__)
   if constexpr (std::is_same_v<T, float>) {
     if (depth > 0 && n >= 16 && double(m) * double(n) * double(depth) >= kMinMacs) {
-      packed_gemm(a, op_a, b, op_b, c, accumulate, bias, epilogue);
+      packed_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue);
       return;
     }
   }
 #endif
-  eigen_gemm(a, op_a, b, op_b, c, accumulate, bias, epilogue);
+  eigen_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue);
 }
 
 template void gemm<float>(MatrixView<const float>, Op, MatrixView<const float>, Op, MatrixView<float>, bool,
-                          const float*, Epilogue);
+                          const float*, Epilogue, Eigen::Index);
 template void gemm<double>(MatrixView<const double>, Op, MatrixView<const double>, Op, MatrixView<double>, bool,
-                           const double*, Epilogue);
+                           const double*, Epilogue, Eigen::Index);
 
 }  // namespace ho2::detail

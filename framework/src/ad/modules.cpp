@@ -77,18 +77,41 @@ BasicVar<T> BasicLinear<T>::with_elu(BasicVar<T> x) const {
 }
 
 template <class T>
-BasicVar<T> BasicMlp<T>::operator()(BasicVar<T> x) const {
-  for (std::size_t i = 0; i < layers_.size(); ++i) {
-    const BasicLinear<T>& layer = layers_[i];
-    if (i + 1 == layers_.size() && !options_.activate_final)
-      x = layer(x);
-    else if (i == 0 && norm_)
-      x = norm_->with_tanh(layer(x));
-    else if (options_.activation == Activation::Elu)
-      x = layer.with_elu(x);  // one fused node
-    else
-      x = activate(layer(x), options_.activation);
+BasicVar<T> BasicMlp<T>::layer_output(std::size_t i, BasicVar<T> x, const BasicVar<T>* share) const {
+  BasicTape<T>& tape = *x.tape;
+  const BasicLinear<T>& layer = layers_[i];
+  BasicVar<T> w = tape.param(layer.weight());
+  if (share != nullptr) {
+    const int rows = static_cast<int>(layer.weight().value.rows());
+    w = slice_rows(w, rows - x.cols(), x.cols());
   }
+  const BasicVar<T> b = share != nullptr ? *share : tape.param(layer.bias());
+  if (i + 1 == layers_.size() && !options_.activate_final) return linear(x, w, b);
+  if (i == 0 && norm_) return norm_->with_tanh(linear(x, w, b));
+  if (options_.activation == Activation::Elu) return linear_elu(x, w, b);  // one fused node
+  return activate(linear(x, w, b), options_.activation);
+}
+
+template <class T>
+BasicVar<T> BasicMlp<T>::operator()(BasicVar<T> x) const {
+  for (std::size_t i = 0; i < layers_.size(); ++i) x = layer_output(i, x, nullptr);
+  return x;
+}
+
+template <class T>
+BasicVar<T> BasicMlp<T>::leading(BasicVar<T> u) const {
+  BasicTape<T>& tape = *u.tape;
+  const BasicLinear<T>& first = layers_.front();
+  if (u.cols() > first.weight().value.rows()) throw std::invalid_argument("Mlp: leading inputs wider than the input");
+  return linear(u, slice_rows(tape.param(first.weight()), 0, u.cols()), tape.param(first.bias()));
+}
+
+template <class T>
+BasicVar<T> BasicMlp<T>::with_leading(BasicVar<T> v, BasicVar<T> share) const {
+  if (v.cols() > layers_.front().weight().value.rows())
+    throw std::invalid_argument("Mlp: trailing inputs wider than the input");
+  BasicVar<T> x = layer_output(0, v, &share);
+  for (std::size_t i = 1; i < layers_.size(); ++i) x = layer_output(i, x, nullptr);
   return x;
 }
 

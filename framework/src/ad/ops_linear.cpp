@@ -43,13 +43,24 @@ void add_bias_backward(BasicTape<T>& tape, int id) {
   if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.grad.colwise().sum();
 }
 
-// Gradients of y = x W + b: dx = g W^T, dW = x^T g, db = column sums of g.
+// db for the gradient g at x W + b: column sums of g for a bias row, g itself for a
+// bias matrix (one bias row per row of x).
+template <class T>
+void bias_backward(BasicTape<T>& tape, int b, const MatrixT<T>& g) {
+  if (!tape.node(b).requires_grad) return;
+  MatrixT<T>& gb = tape.grad_buffer(b);
+  if (gb.rows() == 1 && g.rows() != 1)
+    gb += g.colwise().sum();
+  else
+    gb += g;
+}
+
+// Gradients of y = x W + b: dx = g W^T, dW = x^T g, db as bias_backward.
 template <class T>
 void linear_backward(BasicTape<T>& tape, int id) {
   const detail::Node<T>& n = tape.node(id);
   product_backward(tape, n, n.grad);
-  const int b = n.inputs[2];
-  if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.grad.colwise().sum();
+  bias_backward(tape, n.inputs[2], n.grad);
 }
 
 // y = elu(x W + b) keeps only y: elu'(v) is 1 for v > 0 and exp(v) = y + 1 otherwise,
@@ -63,8 +74,7 @@ void linear_elu_backward(BasicTape<T>& tape, int id) {
         n.grad.middleRows(s, c).array() * (n.value.middleRows(s, c).array().min(T(0)) + T(1));
   });
   product_backward(tape, n, n.aux);
-  const int b = n.inputs[2];
-  if (tape.node(b).requires_grad) tape.grad_buffer(b) += n.aux.colwise().sum();
+  bias_backward(tape, n.inputs[2], n.aux);
 }
 
 template <class T>
@@ -115,11 +125,12 @@ BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue 
   const MatrixT<T>& wv = tape.value(w.id);
   const MatrixT<T>& bv = tape.value(b.id);
   if (xv.cols() != wv.rows()) throw std::invalid_argument(std::string("ad: ") + name + ": inner dimensions differ");
-  if (bv.rows() != 1 || bv.cols() != wv.cols())
-    throw std::invalid_argument(std::string("ad: ") + name + ": bias must be 1 x cols(w)");
+  if ((bv.rows() != 1 && bv.rows() != xv.rows()) || bv.cols() != wv.cols())
+    throw std::invalid_argument(std::string("ad: ") + name + ": bias must be 1 x cols(w) or rows(x) x cols(w)");
   detail::Node<T>& n = tape.push_node(backward, {x.id, w.id, b.id});
   n.value.resize(xv.rows(), wv.cols());
-  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, bv.data(), epilogue);
+  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, bv.data(), epilogue,
+               bv.rows() == 1 && xv.rows() != 1 ? 0 : bv.cols());
   return tape.last();
 }
 

@@ -52,6 +52,13 @@ BasicVar<T> BasicTape<T>::constant(const MatrixT<T>& value) {
 }
 
 template <class T>
+BasicVar<T> BasicTape<T>::constant_ref(const MatrixT<T>& value) {
+  detail::Node<T>& n = push_raw(nullptr);
+  n.ext_value = &value;
+  return last();
+}
+
+template <class T>
 BasicVar<T> BasicTape<T>::scalar(T value) {
   detail::Node<T>& n = push_raw(nullptr);
   n.value.resize(1, 1);

@@ -14,6 +14,7 @@
 #include "ho2/conformance.hpp"
 #include "ho2/threads.hpp"
 #include "../dual_variables.hpp"
+#include "../option_critic.hpp"
 #include "../temperature.hpp"
 #include "learner_fixture.hpp"
 
@@ -202,4 +203,38 @@ TEST_CASE("a step gives the same result with one kernel thread and with two") {
     INFO(runs[0][k].first);
     CHECK(runs[0][k].second == doctest::Approx(runs[1][k].second).epsilon(1e-5));
   }
+}
+
+// The E-step evaluates the target critic from each state's share of the first layer
+// (computed once per state, BasicOptionCritic::state_share): the same Q as the whole
+// critic on [observation, tanh(action), one-hot(option)], with options, several task
+// heads and hidden head layers, and every row of a state's samples using its share.
+TEST_CASE("critic: Q from the state share equals Q on the whole input") {
+  ho2::Rng rng(31);
+  ho2::ParameterSetD params;
+  const ho2::mpo::CriticShape shape{.observation_size = 4, .action_size = 2, .num_options = 3, .num_tasks = 2,
+                                    .torso = {8, 6}, .head = {5}};
+  const ho2::mpo::BasicOptionCritic<double> critic(params, shape, rng);
+  const int states = 3, samples = 4;  // sample-major: row j * states + s belongs to state s
+  ho2::MatrixD obs(states, 4), action(states * samples, 2), tiled(states * samples, 4);
+  for (Eigen::Index i = 0; i < obs.size(); ++i) obs.data()[i] = 2.0 * rng.uniform() - 1.0;
+  for (Eigen::Index i = 0; i < action.size(); ++i) action.data()[i] = 3.0 * rng.uniform() - 1.5;
+  std::vector<int> option, task, state;
+  for (int j = 0; j < samples; ++j) {
+    for (int s = 0; s < states; ++s) {
+      tiled.row(j * states + s) = obs.row(s);
+      option.push_back((j + s) % 3);
+      task.push_back(s % 2);
+      state.push_back(s);
+    }
+  }
+  ho2::TapeD tape;
+  tape.set_requires_grad(false);
+  const ho2::MatrixD whole = tape.value(critic(tape.constant(tiled), tape.constant(action), option, task));
+  const ho2::VarD share = ho2::gather_rows(critic.state_share(tape.constant(obs)), state);
+  const ho2::MatrixD split = tape.value(critic.from_state_share(share, tape.constant(action), option, task));
+  CHECK((split - whole).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(whole.col(0).maxCoeff() - whole.col(0).minCoeff() > 1e-3);  // the rows differ
+  CHECK_THROWS_AS(critic.from_state_share(ho2::slice_rows(share, 0, 2), tape.constant(action), option, task),
+                  std::invalid_argument);
 }

@@ -33,13 +33,15 @@ enum class Op { kNone, kTranspose };
 enum class Epilogue { kNone, kElu };  // kElu: max(v, 0) + exp(min(v, 0)) - 1
 
 // c = op_a(a) * op_b(b), or c += op_a(a) * op_b(b) when `accumulate`, or with a bias
-// row (cols(c) values, not accumulating) c = bias + op_a(a) * op_b(b) in the same pass;
-// the epilogue is applied to the result as it is stored (a fused activation). c must
-// already have the product's shape. Threads over rows of c (ho2::num_threads()) when the
-// product is large and the caller is not inside a parallel region.
-// T is taken from c; a and b may be views of mutable or const matrices.
+// (not accumulating) c = bias + op_a(a) * op_b(b) in the same pass, the bias a row of
+// cols(c) values (bias_stride 0) or a rows(c) x cols(c) matrix whose rows are
+// bias_stride apart; the epilogue is applied to the result as it is stored (a fused
+// activation). c must already have the product's shape. Threads over rows of c
+// (ho2::num_threads()) when the product is large and the caller is not inside a
+// parallel region. T is taken from c; a and b may be views of mutable or const matrices.
 template <class T>
 void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
-          MatrixView<T> c, bool accumulate, const T* bias = nullptr, Epilogue epilogue = Epilogue::kNone);
+          MatrixView<T> c, bool accumulate, const T* bias = nullptr, Epilogue epilogue = Epilogue::kNone,
+          Eigen::Index bias_stride = 0);
 
 }  // namespace ho2::detail

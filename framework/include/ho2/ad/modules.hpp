@@ -72,10 +72,21 @@ class BasicMlp {
            MlpOptions options = {});
   // Applies the network to an N x in Var.
   BasicVar<T> operator()(BasicVar<T> x) const;
+  // The network in two parts for inputs x = [u, v] (u: the first cols(u) inputs) when
+  // many rows share one u (the E-step's action samples at one state): leading(u) is
+  // u's share of the first layer, u W_u + b, computed once; with_leading(v, share)
+  // finishes the rows, row r using share row r: with_leading(v, leading(u)) equals
+  // operator()([u, v]) up to rounding, and the shared part is not recomputed per row.
+  BasicVar<T> leading(BasicVar<T> u) const;
+  BasicVar<T> with_leading(BasicVar<T> v, BasicVar<T> share) const;
   // Output width.
   int out() const { return out_; }
 
  private:
+  // Layer i on x with its activation; for the first layer, `share` (when set) stands
+  // in for the bias and x holds the trailing inputs only.
+  BasicVar<T> layer_output(std::size_t i, BasicVar<T> x, const BasicVar<T>* share) const;
+
   std::vector<BasicLinear<T>> layers_;
   std::optional<BasicLayerNorm<T>> norm_;
   MlpOptions options_;

@@ -25,8 +25,10 @@ using ScalarOf = std::type_identity_t<T>;  // non-deduced scalar argument: x * 2
 template <class T> BasicVar<T> matmul(BasicVar<T> a, BasicVar<T> b);
 // x (R x C) plus bias b (1 x C) on every row.
 template <class T> BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b);
-// The dense layer x W + b (x R x in, W in x out, b 1 x out) as one node: same
-// values and gradients as add_bias(matmul(x, W), b), one output pass fewer.
+// The dense layer x W + b (x R x in, W in x out) as one node, b a row (1 x out, added
+// to every row: same values and gradients as add_bias(matmul(x, W), b), one output
+// pass fewer) or a matrix (R x out: x W + b, e.g. a part of the product computed once
+// for rows that share it).
 template <class T> BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b);
 // elu(x W + b) as one node, the activation applied as the product is stored and the
 // backward reading the output only: same values and gradients as elu(linear(x, W, b)).

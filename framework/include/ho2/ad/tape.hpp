@@ -96,6 +96,9 @@ class BasicTape {
     n.value = value;
     return last();
   }
+  // Leaf reading value in place, no copy (value must stay unchanged and alive while
+  // the node is used); receives no gradient. For large inputs shared by many passes.
+  Var constant_ref(const MatrixT<T>& value);
   // 1 x 1 constant leaf.
   Var scalar(T value);
   // Leaf reading p.value in place (p must outlive backward); backward adds into p.grad.
