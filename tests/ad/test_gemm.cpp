@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace ho2 {
 namespace {
@@ -139,14 +140,16 @@ TEST_CASE("float matmul and linear agree with double values and gradients") {
   }
 }
 
-// The fused ELU epilogue (packed path here, 300 rows x 96 columns over a 513-deep
-// product, so the epilogue waits for the last depth block) against the separate ops
-// in float: same values bit for bit, gradients to rounding.
+// The fused ELU epilogue (packed path here, 301 rows x 97 columns over a 513-deep
+// product, so the epilogue waits for the last depth block and meets partial tiles;
+// the elu op's entry count is not a multiple of a vector, so its scalar tail is
+// covered too) against the separate ops in float: same values bit for bit, gradients
+// to rounding.
 TEST_CASE("float linear_elu equals elu(linear) in values and gradients") {
   Rng rng(12);
-  const Matrix x = random_float(rng, 300, 513), w = random_float(rng, 513, 96), bias = random_float(rng, 1, 96);
-  const Matrix g = random_float(rng, 300, 96);
-  Parameter px{"x", x, Matrix::Zero(300, 513)}, pw{"w", w, Matrix::Zero(513, 96)}, pb{"b", bias, Matrix::Zero(1, 96)};
+  const Matrix x = random_float(rng, 301, 513), w = random_float(rng, 513, 97), bias = random_float(rng, 1, 97);
+  const Matrix g = random_float(rng, 301, 97);
+  Parameter px{"x", x, Matrix::Zero(301, 513)}, pw{"w", w, Matrix::Zero(513, 97)}, pb{"b", bias, Matrix::Zero(1, 97)};
   Parameter qx = px, qw = pw, qb = pb;
   Tape fused_tape, plain_tape;
   const Var fused = linear_elu(fused_tape.param(px), fused_tape.param(pw), fused_tape.param(pb));
@@ -158,6 +161,40 @@ TEST_CASE("float linear_elu equals elu(linear) in values and gradients") {
   CHECK((px.grad - qx.grad).cwiseAbs().maxCoeff() <= 1e-4f);
   CHECK((pw.grad - qw.grad).cwiseAbs().maxCoeff() <= 1e-3f);
   CHECK((pb.grad - qb.grad).cwiseAbs().maxCoeff() <= 1e-4f);
+}
+
+}  // namespace
+}  // namespace ho2
+
+namespace ho2 {
+namespace {
+
+// The single-precision elu (its own exponential on AVX-512, elu.hpp) against double
+// precision, from below float's exp range to large positive values: within two ulps
+// of max(1, |v|) (the formula's (max + exp) - 1 rounds at 1), and -inf, inf and NaN
+// handled (-1, inf, NaN).
+TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
+  std::vector<float> v;
+  for (double e = -12; e <= 3; e += 0.01) {
+    v.push_back(float(std::pow(10.0, e)));
+    v.push_back(-float(std::pow(10.0, e)));
+  }
+  for (float s : {0.0f, -0.0f, -87.3f, -88.8f, -103.9f, -104.1f, -200.0f, -1e30f}) v.push_back(s);
+  const Eigen::Index n = Eigen::Index(v.size());
+  Tape tape;
+  tape.set_requires_grad(false);
+  const Matrix& y = tape.value(elu(tape.constant(Eigen::Map<const Matrix>(v.data(), 1, n))));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double x = v[std::size_t(i)];
+    const double exact = x > 0 ? x : std::expm1(x);
+    CAPTURE(x);
+    CHECK(std::abs(double(y(0, i)) - exact) <= 2.0 * 1.1920929e-7 * std::max(1.0, std::abs(x)));
+  }
+  const float special[] = {-INFINITY, INFINITY, NAN};
+  const Matrix& s = tape.value(elu(tape.constant(Eigen::Map<const Matrix>(special, 1, 3))));
+  CHECK(s(0, 0) == -1.0f);
+  CHECK(s(0, 1) == INFINITY);
+  CHECK(std::isnan(s(0, 2)));
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 // registers, so every k costs two vector loads and twelve broadcasts for 24 FMAs.
 #include "ho2/ad/gemm.hpp"
 
+#include "elu.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -43,7 +45,7 @@ void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, 
   else if (ta && !tb) cm.noalias() += am.transpose() * bm;
   else if (!ta && tb) cm.noalias() += am * bm.transpose();
   else cm.noalias() += am.transpose() * bm.transpose();
-  if (epilogue == Epilogue::kElu) cm = cm.array().max(T(0)) + cm.array().min(T(0)).exp() - T(1);
+  if (epilogue == Epilogue::kElu) cm = cm.unaryExpr(EluFunctor<T>{});
 }
 
 #if defined(__AVX512F__)
@@ -119,17 +121,9 @@ void pack_b(MatrixView<const float> b, Op op, Eigen::Index col, int cols, Eigen:
 // How a tile of C starts: overwritten, added to, or overwritten by bias + product.
 enum class Start { kStore, kAdd, kBias };
 
-// Eigen's vectorised exp, so that the fused ELU equals the elu op's values bit for bit.
-inline __m512 elu(__m512 v) {
-  const __m512 zero = _mm512_setzero_ps();
-  // (max + exp) - 1 in the elu op's order of rounding
-  return _mm512_sub_ps(_mm512_add_ps(_mm512_max_ps(v, zero), Eigen::internal::pexp(_mm512_min_ps(v, zero))),
-                       _mm512_set1_ps(1.0f));
-}
-
 template <Epilogue epilogue>
 inline __m512 finish(__m512 v) {
-  if constexpr (epilogue == Epilogue::kElu) return elu(v);
+  if constexpr (epilogue == Epilogue::kElu) return elu_ps(v);
   return v;
 }
 

@@ -3,6 +3,8 @@
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"
 
+#include "elu.hpp"
+
 namespace ho2 {
 namespace {
 
@@ -24,11 +26,10 @@ struct TanhOp {
   }
 };
 struct EluOp {
-  // max(x, 0) + exp(min(x, 0)) - 1, derivative exp(min(x, 0)): branch-free, so Eigen
-  // vectorises it (select() and expm1() both fall back to scalar code, ~30x slower).
-  template <class X> static auto f(const X& x) {
-    return x.max(Scalar<X>(0)) + x.min(Scalar<X>(0)).exp() - Scalar<X>(1);
-  }
+  // max(x, 0) + exp(min(x, 0)) - 1 (elu.hpp, the same values as linear_elu's fused
+  // epilogue), derivative exp(min(x, 0)): branch-free, so it vectorises (select() and
+  // expm1() both fall back to scalar code, ~30x slower).
+  template <class X> static auto f(const X& x) { return x.unaryExpr(detail::EluFunctor<Scalar<X>>{}); }
   template <class X, class Y, class G> static auto df(const X& x, const Y&, const G& g) {
     return g * x.min(Scalar<X>(0)).exp();
   }
