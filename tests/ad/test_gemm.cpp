@@ -76,6 +76,15 @@ TEST_CASE("gemm equals the double-precision product for every shape, transpose a
 
 TEST_CASE("gemm reads and writes strided blocks without touching what lies beside them") {
   Rng rng(5);
+  {
+    // B of whole 32-column panels, read in place: a 64-column block of a wider matrix.
+    const Matrix a = random_float(rng, 40, 50), b = random_float(rng, 50, 100);
+    Matrix c(40, 64);
+    const detail::MatrixView<const float> bv{b.data() + 7, 50, 64, b.cols()};
+    detail::gemm(detail::view(a), Op::kNone, bv, Op::kNone, detail::view(c), false);
+    const MatrixD expected = a.cast<double>() * b.middleCols(7, 64).cast<double>();
+    CHECK((c.cast<double>() - expected).cwiseAbs().maxCoeff() <= 1e-6 * 51);
+  }
   const Matrix a = random_float(rng, 50, 300);  // op(A) = its left 280 columns
   const Matrix b = random_float(rng, 280, 70);
   Matrix c = random_float(rng, 60, 90);  // the product goes to rows 4..53, columns 0..69
@@ -94,14 +103,17 @@ TEST_CASE("gemm reads and writes strided blocks without touching what lies besid
 TEST_CASE("gemm gives bit-identical results with one and with two threads") {
   Rng rng(9);
   const Matrix a = random_float(rng, 517, 300);
-  const Matrix b = random_float(rng, 300, 260);
-  Matrix one(517, 260), two(517, 260);
-  set_num_threads(1);
-  detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(one), false);
-  set_num_threads(2);
-  detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(two), false);
-  set_num_threads(1);
-  CHECK(one == two);
+  for (int n : {260, 256}) {  // B packed, B read in place
+    CAPTURE(n);
+    const Matrix b = random_float(rng, 300, n);
+    Matrix one(517, n), two(517, n);
+    set_num_threads(1);
+    detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(one), false);
+    set_num_threads(2);
+    detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(two), false);
+    set_num_threads(1);
+    CHECK(one == two);
+  }
 }
 
 TEST_CASE("gemm rejects operands whose shapes do not match") {

@@ -1,6 +1,7 @@
 // The tape's matrix product (see ho2/ad/gemm.hpp). The single-precision kernel follows
-// the Goto/BLIS layout: op(B) is packed once per depth block into 32-column panels
-// shared by all threads, each 12-row strip of op(A) is packed into a thread's own
+// the Goto/BLIS layout: op(B) is read in 32-column panels (in place when it is an
+// untransposed matrix of whole panels, otherwise packed once per depth block into a
+// buffer shared by all threads), each 12-row strip of op(A) is packed into a thread's own
 // buffer (kept in L1), and the micro-kernel holds a 12 x 32 tile of C in 24 zmm
 // registers, so every k costs two vector loads and twelve broadcasts for 24 FMAs.
 #include "ho2/ad/gemm.hpp"
@@ -127,19 +128,20 @@ inline __m512 finish(__m512 v) {
   return v;
 }
 
-// C tile (rows x cols of a kMr x kNr tile at c) = or += the packed strips' product;
+// C tile (rows x cols of a kMr x kNr tile at c) = or += the product of a packed strip
+// of A and a panel of B (row k at bp + k * ldb: kNr when packed);
 // with Start::kBias, bias points at the tile's first entry of the bias row (stride 0)
 // or of the bias matrix (stride: its row distance).
 template <Start start, Epilogue epilogue>
-inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, float* c, Eigen::Index ldc,
-                         int rows, int cols, const float* bias, Eigen::Index bias_stride) {
+inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, Eigen::Index ldb, float* c,
+                         Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride) {
   __m512 acc[kMr][2];
 #pragma GCC unroll 12
   for (int r = 0; r < kMr; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
 #pragma GCC unroll 4
   for (int k = 0; k < kc; ++k) {
-    const __m512 b0 = _mm512_loadu_ps(bp + k * kNr);
-    const __m512 b1 = _mm512_loadu_ps(bp + k * kNr + 16);
+    const __m512 b0 = _mm512_loadu_ps(bp + k * ldb);
+    const __m512 b1 = _mm512_loadu_ps(bp + k * ldb + 16);
 #pragma GCC unroll 12
     for (int r = 0; r < kMr; ++r) {
       const __m512 a = _mm512_set1_ps(ap[k * kMr + r]);
@@ -185,9 +187,11 @@ inline std::pair<int, int> share(int count, int part, int parts) {
 }
 
 // One micro-kernel call with the start and epilogue as compile-time choices.
-inline void run_tile(Start start, Epilogue epilogue, int kc, const float* ap, const float* bp, float* c,
-                     Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride) {
-  auto call = [&]<Start s, Epilogue e>() { micro_kernel<s, e>(kc, ap, bp, c, ldc, rows, cols, bias, bias_stride); };
+inline void run_tile(Start start, Epilogue epilogue, int kc, const float* ap, const float* bp, Eigen::Index ldb,
+                     float* c, Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride) {
+  auto call = [&]<Start s, Epilogue e>() {
+    micro_kernel<s, e>(kc, ap, bp, ldb, c, ldc, rows, cols, bias, bias_stride);
+  };
   if (epilogue == Epilogue::kElu) {
     switch (start) {
       case Start::kStore: return call.template operator()<Start::kStore, Epilogue::kElu>();
@@ -222,7 +226,13 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
     const int kc = int(std::min<Eigen::Index>(kKc, depth_total - depth));
     const Start start = accumulate || depth > 0 ? Start::kAdd : bias != nullptr ? Start::kBias : Start::kStore;
     const Epilogue last = depth + kc == depth_total ? epilogue : Epilogue::kNone;  // only on finished entries
+    // An untransposed B whose columns fill whole panels is read in place, row k of a
+    // panel at b + k * stride: the kernel streams it from cache all the same, and
+    // packing it was 2.5% of a learner step, stores into a buffer that the step's
+    // activations had pushed out of L2 in between.
+    const bool direct_b = op_b == Op::kNone && n % kNr == 0;
     auto pack_panels = [&](int part, int parts) {
+      if (direct_b) return;
       const auto [begin, end] = share(panels, part, parts);
       for (int p = begin; p < end; ++p) {
         const Eigen::Index col = Eigen::Index(p) * kNr;
@@ -238,10 +248,10 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
         pack_a(a, op_a, row, rows, depth, kc, ap);
         for (int p = 0; p < panels; ++p) {
           const Eigen::Index col = Eigen::Index(p) * kNr;
-          const float* panel = bp + std::size_t(p) * kKc * kNr;
+          const float* panel = direct_b ? b.data + depth * b.stride + col : bp + std::size_t(p) * kKc * kNr;
           const int cols = int(std::min<Eigen::Index>(kNr, n - col));
-          run_tile(start, last, kc, ap, panel, c.data + row * c.stride + col, c.stride, rows, cols,
-                   bias != nullptr ? bias + row * bias_stride + col : nullptr, bias_stride);
+          run_tile(start, last, kc, ap, panel, direct_b ? b.stride : kNr, c.data + row * c.stride + col, c.stride,
+                   rows, cols, bias != nullptr ? bias + row * bias_stride + col : nullptr, bias_stride);
         }
       }
     };
