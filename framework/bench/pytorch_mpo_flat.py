@@ -16,9 +16,10 @@ the work of optimizers/mpo's step:
                 their multipliers (Eq. 16); gradient clip 40; Adam; one Adam step
                 on the softplus-parameterised duals
 
-Prints `pytorch_mpo_flat_steps_per_s_t<T>` for 1 and 2 intra-op threads, like
-bench_learner's `key value` lines. Needs Debian's python3-torch (run with
-/usr/bin/python3; it is not a dependency of the build).
+Prints `pytorch_mpo_flat_steps_per_s_t<T>` for 1 and 2 intra-op threads (or the
+comma-separated counts given as the argument), like bench_learner's `key value`
+lines. Needs Debian's python3-torch (run with /usr/bin/python3; it is not a
+dependency of the build). compare_pytorch.sh runs it in pairs with bench_learner.
 """
 import math
 import sys
@@ -135,7 +136,9 @@ def measure(threads, min_steps=5, min_seconds=3.0):
 
 
 if __name__ == "__main__":
+    # Optional argument: the thread counts to measure, e.g. "1" or "1,2" (default).
+    counts = [int(t) for t in sys.argv[1].split(",")] if len(sys.argv) > 1 else [1, 2]
     print(f"pytorch_version {torch.__version__}")
-    for threads in (1, 2):
+    for threads in counts:
         print(f"pytorch_mpo_flat_steps_per_s_t{threads} {measure(threads):.1f}")
     sys.stdout.flush()
