@@ -10,7 +10,8 @@
 // a machine shared with other jobs, where wall-clock rates drop. GFLOP/s counts the dense
 // products of the step (2 flops per weight and row forward, twice that backward):
 // target policy over T+1 steps, online policy forward + backward, target critic on
-// the N samples of every state, critic forward + backward.
+// the N samples of every state (the observation part of its first layer once per
+// state), critic forward + backward.
 //
 // An optional argument runs only the configurations whose "<algo>_<shape>_t<threads>"
 // contains it (e.g. `bench_learner mpo_flat`).
@@ -144,7 +145,10 @@ Result measure(const std::string& algo, int T, int threads) {
 
   const double R = static_cast<double>(T) * kBatch, R1 = R + kBatch;
   const double pw = weight_count(policy->parameters()), qw = critic_weights(K);
-  const double flops = 2 * R1 * pw + 6 * R * pw + 2 * kSamples * R1 * qw + 6 * R * qw;
+  // The target critic's first-layer observation weights multiply each state once
+  // (its share, BasicMlp::leading), the rest once per sample.
+  const double shared = kObservation * 256.0;
+  const double flops = 2 * R1 * pw + 6 * R * pw + 2 * R1 * shared + 2 * kSamples * R1 * (qw - shared) + 6 * R * qw;
   Result r;
   r.steps_per_s = steps / seconds;
   r.gflops = flops * r.steps_per_s * 1e-9;
