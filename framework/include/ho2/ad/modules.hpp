@@ -75,8 +75,9 @@ class BasicMlp {
   // The network in two parts for inputs x = [u, v] (u: the first cols(u) inputs) when
   // many rows share one u (the E-step's action samples at one state): leading(u) is
   // u's share of the first layer, u W_u + b, computed once; with_leading(v, share)
-  // finishes the rows, row r using share row r: with_leading(v, leading(u)) equals
-  // operator()([u, v]) up to rounding, and the shared part is not recomputed per row.
+  // finishes the rows, row r using share row r (a single share row serves every row):
+  // with_leading(v, leading(u)) equals operator()([u, v]) up to rounding, and the
+  // shared part is not recomputed per row.
   BasicVar<T> leading(BasicVar<T> u) const;
   BasicVar<T> with_leading(BasicVar<T> v, BasicVar<T> share) const;
   // Output width.
