@@ -212,25 +212,28 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
   const Eigen::Index depth_total = op_a == Op::kNone ? a.cols : a.rows;
   const int panels = int((n + kNr - 1) / kNr);
   const int strips = int((m + kMr - 1) / kMr);
-  // Panels start on a cache line: the kernel's two vector loads per step must not
-  // straddle lines (std::vector guarantees only 16-byte alignment).
-  std::vector<float>& buffer = panel_buffer();
-  constexpr std::size_t kLine = 64 / sizeof(float);
-  const std::size_t need = std::size_t(panels) * kKc * kNr + kLine;
-  if (buffer.size() < need) buffer.resize(need);
-  const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
-  float* bp = buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
+  // An untransposed B whose columns fill whole panels is read in place, row k of a
+  // panel at b + k * stride: the kernel streams it from cache all the same, and
+  // packing it was 2.5% of a learner step, stores into a buffer that the step's
+  // activations had pushed out of L2 in between.
+  const bool direct_b = op_b == Op::kNone && n % kNr == 0;
+  // Packed panels start on a cache line: the kernel's two vector loads per step must
+  // not straddle lines (std::vector guarantees only 16-byte alignment).
+  float* bp = nullptr;
+  if (!direct_b) {
+    std::vector<float>& buffer = panel_buffer();
+    constexpr std::size_t kLine = 64 / sizeof(float);
+    const std::size_t need = std::size_t(panels) * kKc * kNr + kLine;
+    if (buffer.size() < need) buffer.resize(need);
+    const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
+    bp = buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
+  }
   const double macs = double(m) * double(n) * double(depth_total);
   const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : std::min(Eigen::nbThreads(), strips);
   for (Eigen::Index depth = 0; depth < depth_total; depth += kKc) {
     const int kc = int(std::min<Eigen::Index>(kKc, depth_total - depth));
     const Start start = accumulate || depth > 0 ? Start::kAdd : bias != nullptr ? Start::kBias : Start::kStore;
     const Epilogue last = depth + kc == depth_total ? epilogue : Epilogue::kNone;  // only on finished entries
-    // An untransposed B whose columns fill whole panels is read in place, row k of a
-    // panel at b + k * stride: the kernel streams it from cache all the same, and
-    // packing it was 2.5% of a learner step, stores into a buffer that the step's
-    // activations had pushed out of L2 in between.
-    const bool direct_b = op_b == Op::kNone && n % kNr == 0;
     auto pack_panels = [&](int part, int parts) {
       if (direct_b) return;
       const auto [begin, end] = share(panels, part, parts);
