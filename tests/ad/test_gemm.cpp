@@ -22,9 +22,12 @@ struct Shape {
 };
 
 // Products from tiny (Eigen path) to multi-block (packed path, m and n not multiples
-// of the tile, depth not a multiple of the block).
-const Shape kShapes[] = {{1, 1, 1}, {3, 5, 7}, {12, 32, 256}, {37, 45, 300}, {64, 16, 64},
-                         {13, 33, 513}, {256, 256, 256}, {300, 3, 256}, {5, 200, 90}};
+// of the tile, depth not a multiple of the block), and outputs narrower than a vector
+// (narrow kernel: every output count's row group and its remainder rows, depths below,
+// at and past one vector, rows past a 16-row block).
+const Shape kShapes[] = {{1, 1, 1},    {3, 5, 7},     {12, 32, 256}, {37, 45, 300},  {64, 16, 64},
+                         {13, 33, 513}, {256, 256, 256}, {300, 3, 256}, {5, 200, 90}, {17, 1, 16},
+                         {131, 2, 33},  {50, 4, 257},  {9, 7, 15},    {23, 11, 100}, {40, 15, 48}};
 
 Matrix random_float(Rng& rng, int rows, int cols) {
   Matrix m(rows, cols);
@@ -102,17 +105,20 @@ TEST_CASE("gemm reads and writes strided blocks without touching what lies besid
 
 TEST_CASE("gemm gives bit-identical results with one and with two threads") {
   Rng rng(9);
-  const Matrix a = random_float(rng, 517, 300);
-  for (int n : {260, 256}) {  // B packed, B read in place
-    CAPTURE(n);
-    const Matrix b = random_float(rng, 300, n);
-    Matrix one(517, n), two(517, n);
-    set_num_threads(1);
-    detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(one), false);
-    set_num_threads(2);
-    detail::gemm(detail::view(a), Op::kNone, detail::view(b), Op::kNone, detail::view(two), false);
-    set_num_threads(1);
-    CHECK(one == two);
+  for (Op op_a : {Op::kNone, Op::kTranspose}) {
+    const Matrix a = stored(rng, op_a, 5170, 300);
+    for (int n : {260, 256, 3}) {  // B packed, B read in place, a narrow output
+      CAPTURE(int(op_a));
+      CAPTURE(n);
+      const Matrix b = random_float(rng, 300, n);
+      Matrix one(5170, n), two(5170, n);
+      set_num_threads(1);
+      detail::gemm(detail::view(a), op_a, detail::view(b), Op::kNone, detail::view(one), false);
+      set_num_threads(2);
+      detail::gemm(detail::view(a), op_a, detail::view(b), Op::kNone, detail::view(two), false);
+      set_num_threads(1);
+      CHECK(one == two);
+    }
   }
 }
 
@@ -159,20 +165,54 @@ TEST_CASE("float matmul and linear agree with double values and gradients") {
 // to rounding.
 TEST_CASE("float linear_elu equals elu(linear) in values and gradients") {
   Rng rng(12);
-  const Matrix x = random_float(rng, 301, 513), w = random_float(rng, 513, 97), bias = random_float(rng, 1, 97);
-  const Matrix g = random_float(rng, 301, 97);
-  Parameter px{"x", x, Matrix::Zero(301, 513)}, pw{"w", w, Matrix::Zero(513, 97)}, pb{"b", bias, Matrix::Zero(1, 97)};
-  Parameter qx = px, qw = pw, qb = pb;
-  Tape fused_tape, plain_tape;
-  const Var fused = linear_elu(fused_tape.param(px), fused_tape.param(pw), fused_tape.param(pb));
-  const Var plain = elu(linear(plain_tape.param(qx), plain_tape.param(qw), plain_tape.param(qb)));
-  CHECK((fused_tape.value(fused) - plain_tape.value(plain)).cwiseAbs().maxCoeff() == 0.0f);
-  CHECK((fused_tape.value(fused).array() < 0.0f).any());  // both branches of elu exercised
-  fused_tape.backward(sum(fused * fused_tape.constant(g)));
-  plain_tape.backward(sum(plain * plain_tape.constant(g)));
-  CHECK((px.grad - qx.grad).cwiseAbs().maxCoeff() <= 1e-4f);
-  CHECK((pw.grad - qw.grad).cwiseAbs().maxCoeff() <= 1e-3f);
-  CHECK((pb.grad - qb.grad).cwiseAbs().maxCoeff() <= 1e-4f);
+  for (int out : {97, 5}) {  // the packed kernel's epilogue and the narrow kernel's
+    CAPTURE(out);
+    const Matrix x = random_float(rng, 301, 513), w = random_float(rng, 513, out), bias = random_float(rng, 1, out);
+    const Matrix g = random_float(rng, 301, out);
+    Parameter px{"x", x, Matrix::Zero(301, 513)}, pw{"w", w, Matrix::Zero(513, out)},
+        pb{"b", bias, Matrix::Zero(1, out)};
+    Parameter qx = px, qw = pw, qb = pb;
+    Tape fused_tape, plain_tape;
+    const Var fused = linear_elu(fused_tape.param(px), fused_tape.param(pw), fused_tape.param(pb));
+    const Var plain = elu(linear(plain_tape.param(qx), plain_tape.param(qw), plain_tape.param(qb)));
+    CHECK((fused_tape.value(fused) - plain_tape.value(plain)).cwiseAbs().maxCoeff() == 0.0f);
+    CHECK((fused_tape.value(fused).array() < 0.0f).any());  // both branches of elu exercised
+    fused_tape.backward(sum(fused * fused_tape.constant(g)));
+    plain_tape.backward(sum(plain * plain_tape.constant(g)));
+    CHECK((px.grad - qx.grad).cwiseAbs().maxCoeff() <= 1e-4f);
+    CHECK((pw.grad - qw.grad).cwiseAbs().maxCoeff() <= 1e-3f);
+    CHECK((pb.grad - qb.grad).cwiseAbs().maxCoeff() <= 1e-4f);
+  }
+}
+
+// multi_head_linear in float (its products through the tape's gemm: narrow outputs
+// here) against the same op in double: values and every gradient, rows of three
+// heads interleaved so the grouped copies are exercised, and rows of one head in place.
+TEST_CASE("float multi_head_linear agrees with double values and gradients") {
+  Rng rng(13);
+  const int rows = 90, in = 40, out = 3, heads = 3;
+  for (bool interleaved : {true, false}) {
+    CAPTURE(interleaved);
+    std::vector<int> head(rows);
+    for (int r = 0; r < rows; ++r) head[std::size_t(r)] = interleaved ? r % heads : 0;
+    const Matrix x = random_float(rng, rows, in), w = random_float(rng, heads * in, out);
+    const Matrix bias = random_float(rng, heads, out), g = random_float(rng, rows, out);
+    Parameter px{"x", x, Matrix::Zero(rows, in)}, pw{"w", w, Matrix::Zero(heads * in, out)},
+        pb{"b", bias, Matrix::Zero(heads, out)};
+    ParameterD dx{"x", x.cast<double>(), MatrixD::Zero(rows, in)},
+        dw{"w", w.cast<double>(), MatrixD::Zero(heads * in, out)}, db{"b", bias.cast<double>(), MatrixD::Zero(heads, out)};
+    Tape tape;
+    TapeD tape_d;
+    const Var y = multi_head_linear(tape.param(px), tape.param(pw), tape.param(pb), std::span<const int>(head));
+    const VarD y_d = multi_head_linear(tape_d.param(dx), tape_d.param(dw), tape_d.param(db), std::span<const int>(head));
+    CHECK((tape.value(y).cast<double>() - tape_d.value(y_d)).cwiseAbs().maxCoeff() <= 1e-5);
+    tape.backward(sum(y * tape.constant(g)));
+    tape_d.backward(sum(y_d * tape_d.constant(g.cast<double>())));
+    CHECK((px.grad.cast<double>() - dx.grad).cwiseAbs().maxCoeff() <= 1e-5);
+    CHECK((pw.grad.cast<double>() - dw.grad).cwiseAbs().maxCoeff() <= 1e-4);
+    CHECK((pb.grad.cast<double>() - db.grad).cwiseAbs().maxCoeff() <= 1e-4);
+    if (!interleaved) CHECK(pw.grad.bottomRows(2 * in).isZero());  // heads without rows get nothing
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "ho2/ad/gemm.hpp"
 
 #include "elu.hpp"
+#include "gemm_narrow.hpp"
 
 #include <omp.h>
 
@@ -54,8 +55,8 @@ constexpr int kMr = 12;   // rows of the register tile
 constexpr int kNr = 32;   // columns of the register tile: two zmm vectors
 constexpr int kKc = 256;  // depth block: a packed strip of A is kMr * kKc floats (12 KiB)
 
-// Below this many multiply-adds, or for outputs narrower than one vector, packing
-// costs more than it saves and Eigen's kernels are used.
+// Below this many multiply-adds packing costs more than it saves and Eigen's kernels
+// are used; outputs narrower than one vector go to narrow_gemm.
 constexpr double kMinMacs = double(1 << 16);
 // Below this many, one thread: a fork/join and the shared panel costs more.
 constexpr double kMinParallelMacs = 64.0 * kMinMacs;
@@ -155,6 +156,26 @@ inline void micro_kernel(int kc, const float* __restrict ap, const float* __rest
   if constexpr (start == Start::kBias) {
     base0 = _mm512_maskz_loadu_ps(m0, bias);
     base1 = _mm512_maskz_loadu_ps(m1, bias + 16);
+  }
+  // A whole tile is stored without masks: masked stores cost 2-3% of a product
+  // even with every lane set.
+  if (rows == kMr && cols == kNr) {
+#pragma GCC unroll 12
+    for (int r = 0; r < kMr; ++r) {
+      float* p = c + r * ldc;
+      if constexpr (start == Start::kAdd) {
+        base0 = _mm512_loadu_ps(p);
+        base1 = _mm512_loadu_ps(p + 16);
+      } else if constexpr (start == Start::kBias) {
+        if (bias_stride != 0) {
+          base0 = _mm512_loadu_ps(bias + r * bias_stride);
+          base1 = _mm512_loadu_ps(bias + r * bias_stride + 16);
+        }
+      }
+      _mm512_storeu_ps(p, finish<epilogue>(_mm512_add_ps(base0, acc[r][0])));
+      _mm512_storeu_ps(p + 16, finish<epilogue>(_mm512_add_ps(base1, acc[r][1])));
+    }
+    return;
   }
 #pragma GCC unroll 12
   for (int r = 0; r < kMr; ++r) {
@@ -287,7 +308,13 @@ void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identi
   if (m == 0 || n == 0) return;
 #if defined(__AVX512F__)
   if constexpr (std::is_same_v<T, float>) {
-    if (depth > 0 && n >= 16 && double(m) * double(n) * double(depth) >= kMinMacs) {
+    const double macs = double(m) * double(n) * double(depth);
+    if (depth > 0 && n < 16) {
+      const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : Eigen::nbThreads();
+      narrow_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue, threads);
+      return;
+    }
+    if (depth > 0 && macs >= kMinMacs) {
       packed_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue);
       return;
     }

@@ -1,6 +1,7 @@
 // Per-row multi-head linear layer. Rows are grouped by head (a counting sort), each
 // group runs as one GEMM against its head's weights, and results are scattered back:
 // the cost is that of a single head, not H heads.
+#include "ho2/ad/gemm.hpp"
 #include "ho2/ad/ops.hpp"
 
 #include <stdexcept>
@@ -8,7 +9,18 @@
 namespace ho2 {
 namespace {
 
+using detail::Op;
 using Eigen::Index;
+
+// Rows [begin, begin + count) of m as a product operand.
+template <class T>
+detail::MatrixView<const T> rows_of(const MatrixT<T>& m, Index begin, Index count) {
+  return {m.data() + begin * m.cols(), count, m.cols(), m.cols()};
+}
+template <class T>
+detail::MatrixView<T> rows_of(MatrixT<T>& m, Index begin, Index count) {
+  return {m.data() + begin * m.cols(), count, m.cols(), m.cols()};
+}
 
 // Node data: index = rows in head-grouped order, index2 = H + 1 group offsets,
 // i0 = input width, i1 = 1 when the rows already come grouped (index is the
@@ -36,15 +48,14 @@ void multi_head_backward(BasicTape<T>& tape, int id) {
     const Index begin = n.index2[static_cast<std::size_t>(h)];
     const Index count = n.index2[static_cast<std::size_t>(h) + 1] - begin;
     if (count == 0) continue;
-    const auto gy = gys.middleRows(begin, count);
+    const auto gy = rows_of(gys, begin, count);
     if (tape.node(w).requires_grad)
-      tape.grad_buffer(w).middleRows(h * in, in).noalias() += xs.middleRows(begin, count).transpose() * gy;
-    if (tape.node(b).requires_grad) tape.grad_buffer(b).row(h) += gy.colwise().sum();
+      detail::gemm(rows_of(xs, begin, count), Op::kTranspose, gy, Op::kNone, rows_of(tape.grad_buffer(w), h * in, in),
+                   true);
+    if (tape.node(b).requires_grad) tape.grad_buffer(b).row(h) += gys.middleRows(begin, count).colwise().sum();
     if (!tape.node(x).requires_grad) continue;
-    if (grouped)
-      tape.grad_buffer(x).middleRows(begin, count).noalias() += gy * wv.middleRows(h * in, in).transpose();
-    else
-      n.aux2.middleRows(begin, count).noalias() = gy * wv.middleRows(h * in, in).transpose();
+    detail::gemm(gy, Op::kNone, rows_of(wv, h * in, in), Op::kTranspose,
+                 grouped ? rows_of(tape.grad_buffer(x), begin, count) : rows_of(n.aux2, begin, count), grouped);
   }
   if (grouped || !tape.node(x).requires_grad) return;
   MatrixT<T>& gx = tape.grad_buffer(x);
@@ -96,9 +107,9 @@ BasicVar<T> multi_head_linear(BasicVar<T> x, BasicVar<T> weight, BasicVar<T> bia
     const Index begin = n.index2[static_cast<std::size_t>(h)];
     const Index count = n.index2[static_cast<std::size_t>(h) + 1] - begin;
     if (count == 0) continue;
-    // The product accumulates onto the broadcast bias (as in linear()).
-    ys.middleRows(begin, count).rowwise() = bv.row(h);
-    ys.middleRows(begin, count).noalias() += xs.middleRows(begin, count) * wv.middleRows(h * in, in);
+    // bias row h + x W_h in one pass, as linear() computes it.
+    detail::gemm(rows_of(xs, begin, count), Op::kNone, rows_of(wv, h * in, in), Op::kNone, rows_of(ys, begin, count),
+                 false, bv.data() + h * out);
   }
   if (grouped) return tape.last();
   n.value.resize(rows, out);

@@ -3,7 +3,9 @@
 // row-major blocks. Single precision on an AVX-512 build runs a packed register-tile
 // kernel (a 12 x 32 tile of C in 24 vector registers; 190-194 GFLOP/s on 512 x 256 x
 // 256 against 95-135 for Eigen 3.4's 48 x 4 kernel on one core, README "Benchmarks").
-// Double precision, other CPUs and tiny products go through Eigen. Either way the result does not depend on the thread count: every
+// Outputs narrower than one vector (n < 16) have a kernel of their own that vectorises
+// along the depth or along the rows. Double precision, other CPUs and tiny products go
+// through Eigen. Either way the result does not depend on the thread count: every
 // entry of C is summed in the same order by one thread.
 #include "ho2/ad/tape.hpp"
 
