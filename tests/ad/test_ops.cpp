@@ -375,6 +375,58 @@ TEST_CASE("tape: reuse without reallocation, no-grad mode, accumulation") {
   CHECK_THROWS(tape.grad(ref));
 }
 
+// Intermediate gradients are written by their first rule instead of zeroed and added
+// to (Tape::grad_buffer(id, first)): a node read by several consumers (a product, an
+// elementwise op and a layer norm, each of them the first writer once) still sums every
+// contribution (finite differences), the float kernels agree with double, a node no
+// gradient reaches reads as zero and sends nothing on, and a second backward over the
+// same tape starts from empty accumulators again.
+template <class V, class P>
+std::pair<V, V> shared_consumers(V x, V w, V v, V gain, V bias, P half, int order) {
+  const V h = linear_elu(x, w, bias);
+  const V dead = tanh(matmul(h, v));  // never reaches the loss
+  // The consumers are recorded in a rotated order, so each kind runs first in backward.
+  std::array<V, 3> parts;
+  for (int k = 0; k < 3; ++k) {
+    const int which = (order + k) % 3;
+    parts[std::size_t(which)] = which == 0   ? sum(matmul(h, v))
+                                : which == 1 ? sum(tanh(h))
+                                             : sum(layer_norm(h, gain, bias) * half);
+  }
+  return {parts[0] + parts[1] + parts[2], dead};
+}
+
+TEST_CASE("tape: gradients written once are complete, dead branches read zero") {
+  Rng rng(18);
+  const MatrixD x = random_matrix(rng, 40, 24), w = random_matrix(rng, 24, 24), v = random_matrix(rng, 24, 3);
+  const MatrixD gain = random_matrix(rng, 1, 24), bias = random_matrix(rng, 1, 24);
+  for (int order = 0; order < 3; ++order) {
+    CAPTURE(order);
+    check_gradients("shared consumers", {x, w, v, gain, bias}, [&](TapeD&, std::span<const VarD> in) {
+      return shared_consumers(in[0], in[1], in[2], in[3], in[4], 0.5, order).first;
+    });
+    Parameter fw{"w", w.cast<float>(), {}}, fv{"v", v.cast<float>(), {}}, fg{"g", gain.cast<float>(), {}},
+        fb{"b", bias.cast<float>(), {}};
+    ParameterD dw{"w", w, {}}, dv{"v", v, {}}, dg{"g", gain, {}}, db{"b", bias, {}};
+    Tape tape;
+    TapeD tape_d;
+    const auto [loss, dead] = shared_consumers(tape.constant(x.cast<float>()), tape.param(fw), tape.param(fv),
+                                               tape.param(fg), tape.param(fb), 0.5f, order);
+    const auto [loss_d, dead_d] =
+        shared_consumers(tape_d.constant(x), tape_d.param(dw), tape_d.param(dv), tape_d.param(dg), tape_d.param(db), 0.5,
+                         order);
+    tape.backward(loss);
+    tape_d.backward(loss_d);
+    CHECK(tape.grad(dead).isZero());
+    CHECK((fw.grad.cast<double>() - dw.grad).cwiseAbs().maxCoeff() < 1e-3);
+    CHECK((fv.grad.cast<double>() - dv.grad).cwiseAbs().maxCoeff() < 1e-3);
+    // Again on the same tape: parameters accumulate a second copy, intermediates do not.
+    const Matrix w_grad = fw.grad;
+    tape.backward(loss);
+    CHECK((fw.grad - 2.0f * w_grad).cwiseAbs().maxCoeff() < 1e-4f);
+  }
+}
+
 TEST_CASE("float instantiation matches double") {
   Rng rng(17);
   const MatrixD xd = random_matrix(rng, 5, 4), wd = random_matrix(rng, 4, 3);

@@ -37,7 +37,8 @@ void layer_norm_backward(BasicTape<T>& tape, int id) {
   if (tape.node(gain).requires_grad) tape.grad_buffer(gain) += (dy.array() * xhat.array()).colwise().sum().matrix();
   if (tape.node(bias).requires_grad) tape.grad_buffer(bias) += dy.colwise().sum();
   if (!tape.node(x).requires_grad) return;
-  MatrixT<T>& gx = tape.grad_buffer(x);
+  bool first = false;
+  MatrixT<T>& gx = tape.grad_buffer(x, first);
   const auto g_row = tape.value(gain).row(0).array();
   const T inv_cols = T(1) / static_cast<T>(xhat.cols());
   detail::parallel_rows(xhat.rows(), xhat.cols(), [&](Index s, Index c) {
@@ -45,7 +46,11 @@ void layer_norm_backward(BasicTape<T>& tape, int id) {
       const auto dxhat = dy.row(i).array() * g_row;
       const T mean_d = dxhat.sum() * inv_cols;
       const T mean_dx = (dxhat * xhat.row(i).array()).sum() * inv_cols;
-      gx.row(i).array() += n.aux2(i, 0) * (dxhat - mean_d - xhat.row(i).array() * mean_dx);
+      const auto dx = n.aux2(i, 0) * (dxhat - mean_d - xhat.row(i).array() * mean_dx);
+      if (first)
+        gx.row(i).array() = dx;
+      else
+        gx.row(i).array() += dx;
     }
   });
 }

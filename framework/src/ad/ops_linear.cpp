@@ -18,10 +18,15 @@ using detail::view;
 template <class T>
 void product_backward(BasicTape<T>& tape, const detail::Node<T>& n, const MatrixT<T>& g) {
   const int a = n.inputs[0], b = n.inputs[1];
-  if (tape.node(a).requires_grad)
-    detail::gemm(view(g), Op::kNone, view(tape.value(b)), Op::kTranspose, view(tape.grad_buffer(a)), true);
-  if (tape.node(b).requires_grad)
-    detail::gemm(view(tape.value(a)), Op::kTranspose, view(g), Op::kNone, view(tape.grad_buffer(b)), true);
+  bool first = false;
+  if (tape.node(a).requires_grad) {
+    MatrixT<T>& ga = tape.grad_buffer(a, first);
+    detail::gemm(view(g), Op::kNone, view(tape.value(b)), Op::kTranspose, view(ga), !first);
+  }
+  if (tape.node(b).requires_grad) {
+    MatrixT<T>& gb = tape.grad_buffer(b, first);
+    detail::gemm(view(tape.value(a)), Op::kTranspose, view(g), Op::kNone, view(gb), !first);
+  }
 }
 
 template <class T>

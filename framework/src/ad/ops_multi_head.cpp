@@ -54,8 +54,16 @@ void multi_head_backward(BasicTape<T>& tape, int id) {
                    true);
     if (tape.node(b).requires_grad) tape.grad_buffer(b).row(h) += gys.middleRows(begin, count).colwise().sum();
     if (!tape.node(x).requires_grad) continue;
-    detail::gemm(gy, Op::kNone, rows_of(wv, h * in, in), Op::kTranspose,
-                 grouped ? rows_of(tape.grad_buffer(x), begin, count) : rows_of(n.aux2, begin, count), grouped);
+    bool first = false;
+    if (grouped) {
+      // one head's rows are a block of x: the first writer of the whole gradient assigns
+      MatrixT<T>& gx = tape.grad_buffer(x, first);
+      const bool whole = begin == 0 && count == gx.rows();
+      if (first && !whole) gx.setZero();
+      detail::gemm(gy, Op::kNone, rows_of(wv, h * in, in), Op::kTranspose, rows_of(gx, begin, count), !(first && whole));
+    } else {
+      detail::gemm(gy, Op::kNone, rows_of(wv, h * in, in), Op::kTranspose, rows_of(n.aux2, begin, count), false);
+    }
   }
   if (grouped || !tape.node(x).requires_grad) return;
   MatrixT<T>& gx = tape.grad_buffer(x);

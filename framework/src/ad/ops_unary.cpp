@@ -74,10 +74,14 @@ void unary_backward(BasicTape<T>& tape, int id) {
   const int in = n.inputs[0];
   if (!tape.node(in).requires_grad) return;
   const MatrixT<T>& x = tape.value(in);
-  MatrixT<T>& gx = tape.grad_buffer(in);
+  bool first = false;
+  MatrixT<T>& gx = tape.grad_buffer(in, first);
   detail::parallel_rows(x.rows(), x.cols(), [&](Eigen::Index b, Eigen::Index c) {
-    gx.middleRows(b, c).array() +=
-        Op::df(x.middleRows(b, c).array(), n.value.middleRows(b, c).array(), n.grad.middleRows(b, c).array());
+    const auto d = Op::df(x.middleRows(b, c).array(), n.value.middleRows(b, c).array(), n.grad.middleRows(b, c).array());
+    if (first)
+      gx.middleRows(b, c).array() = d;
+    else
+      gx.middleRows(b, c).array() += d;
   });
 }
 

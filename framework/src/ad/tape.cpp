@@ -18,6 +18,7 @@ detail::Node<T>& BasicTape<T>::push_raw(detail::BackwardFn<T> fn) {
   n.s0 = n.s1 = T(0);
   n.i0 = n.i1 = 0;
   n.requires_grad = false;
+  n.grad_pending = false;
   return n;
 }
 
@@ -79,10 +80,9 @@ BasicVar<T> BasicTape<T>::param(BasicParameter<T>& p) {
 }
 
 template <class T>
-const MatrixT<T>& BasicTape<T>::grad(Var v) const {
-  const detail::Node<T>& n = node(v.id);
-  if (!n.requires_grad) throw std::logic_error("ad: grad() of a node that does not require grad");
-  return n.ext_grad != nullptr ? *n.ext_grad : n.grad;
+const MatrixT<T>& BasicTape<T>::grad(Var v) {
+  if (!node(v.id).requires_grad) throw std::logic_error("ad: grad() of a node that does not require grad");
+  return grad_buffer(v.id);  // a node no gradient reached reads as zero
 }
 
 template <class T>
@@ -93,16 +93,18 @@ void BasicTape<T>::backward(Var loss) {
   const MatrixT<T>& lv = value(loss.id);
   if (lv.rows() != 1 || lv.cols() != 1) throw std::invalid_argument("ad: backward() needs a 1 x 1 loss");
   if (!node(loss.id).requires_grad) return;  // nothing depends on a parameter
-  // Zero the intermediate accumulators that can receive gradient; parameter grads
-  // accumulate across backward calls by design.
+  // Every intermediate accumulator starts empty (grad_buffer zeroes it or lets the
+  // first rule overwrite it); parameter grads accumulate across backward calls by
+  // design. A node that no gradient reached contributes nothing, so its rule is
+  // skipped.
   for (int i = 0; i <= loss.id; ++i) {
     detail::Node<T>& n = node(i);
-    if (n.requires_grad && n.ext_grad == nullptr) n.grad.setZero(value(i).rows(), value(i).cols());
+    n.grad_pending = n.requires_grad && n.ext_grad == nullptr;
   }
   grad_buffer(loss.id)(0, 0) += T(1);
   for (int i = loss.id; i >= 0; --i) {
     detail::Node<T>& n = node(i);
-    if (n.requires_grad && n.backward != nullptr) n.backward(*this, i);
+    if (n.requires_grad && n.backward != nullptr && !n.grad_pending) n.backward(*this, i);
   }
 }
 

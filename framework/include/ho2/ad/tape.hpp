@@ -73,6 +73,7 @@ struct Node {
   int i0 = 0;  // op integer scalars
   int i1 = 0;
   bool requires_grad = false;
+  bool grad_pending = false;  // in backward: grad holds nothing yet (it reads as zero)
 };
 
 }  // namespace detail
@@ -107,7 +108,7 @@ class BasicTape {
   // Value of a node.
   const MatrixT<T>& value(Var v) const { return value(v.id); }
   // Gradient of the last backward() loss with respect to v (throws if v needs no grad).
-  const MatrixT<T>& grad(Var v) const;
+  const MatrixT<T>& grad(Var v);
   // Whether gradient flows to v (it depends on a parameter and grad mode is on).
   bool requires_grad(Var v) const { return node(v.id).requires_grad; }
 
@@ -138,8 +139,28 @@ class BasicTape {
   }
   // Gradient accumulator of node id; backward rules add into it.
   MatrixT<T>& grad_buffer(int id) {
+    bool first = false;
+    MatrixT<T>& g = grad_buffer(id, first);
+    if (first) g.setZero();
+    return g;
+  }
+  // The same for a rule that can write its whole contribution in one pass: `first`
+  // says whether the buffer holds nothing yet, and then it has the node's shape but
+  // undefined entries, and the rule must assign every entry instead of adding. An
+  // intermediate's accumulator is only zeroed when a rule adds into it first, so the
+  // common case (one consumer) writes each gradient once.
+  MatrixT<T>& grad_buffer(int id, bool& first) {
     detail::Node<T>& n = node(id);
-    return n.ext_grad != nullptr ? *n.ext_grad : n.grad;
+    if (n.ext_grad != nullptr) {
+      first = false;
+      return *n.ext_grad;
+    }
+    first = n.grad_pending;
+    if (first) {
+      n.grad.resize(value(id).rows(), value(id).cols());
+      n.grad_pending = false;
+    }
+    return n.grad;
   }
   // Var of the most recently pushed node.
   Var last() { return Var{this, size_ - 1}; }
