@@ -80,33 +80,41 @@ template <int width>
   for (int k = k0; k < kc; ++k) dst[k * width + lane] = src[k];
 }
 
+// dst[k * width + r] = src[r * stride + k] for r < rows, k < kc (zeros for rows past
+// `rows`): `rows` lines of a matrix, each contiguous in k, interleaved into a strip or
+// panel. Whole groups of four lines go by 4 x 4 blocks transposed in registers, four
+// times fewer memory operations than the element loop (7% of a product).
+template <int width>
+void interleave_lines(const float* src, Eigen::Index stride, int rows, int kc, float* dst) {
+  const int grouped = rows / 4 * 4;
+  int k0 = 0;
+  if (grouped > 0) {
+    for (; k0 + 4 <= kc; k0 += 4) {
+      for (int g = 0; g < grouped; g += 4) {
+        __m128 r0 = _mm_loadu_ps(src + (g + 0) * stride + k0);
+        __m128 r1 = _mm_loadu_ps(src + (g + 1) * stride + k0);
+        __m128 r2 = _mm_loadu_ps(src + (g + 2) * stride + k0);
+        __m128 r3 = _mm_loadu_ps(src + (g + 3) * stride + k0);
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_storeu_ps(dst + (k0 + 0) * width + g, r0);
+        _mm_storeu_ps(dst + (k0 + 1) * width + g, r1);
+        _mm_storeu_ps(dst + (k0 + 2) * width + g, r2);
+        _mm_storeu_ps(dst + (k0 + 3) * width + g, r3);
+      }
+      for (int r = grouped; r < width; ++r)
+        for (int k = k0; k < k0 + 4; ++k) dst[k * width + r] = r < rows ? src[r * stride + k] : 0.0f;
+    }
+  }
+  for (int r = 0; r < width; ++r) scatter_lane<width>(r < rows ? src + r * stride : nullptr, k0, kc, dst, r);
+}
+
 // ap[k * kMr + r] = op(A)(row + r, depth + k), rows past `rows` zero.
 void pack_a(MatrixView<const float> a, Op op, Eigen::Index row, int rows, Eigen::Index depth, int kc, float* ap) {
   if (op == Op::kTranspose) {
     for (int k = 0; k < kc; ++k) copy_padded<kMr>(a.data + (depth + k) * a.stride + row, rows, ap + k * kMr);
     return;
   }
-  int k0 = 0;
-  if (rows == kMr) {
-    // Full strip: 4 x 4 blocks (four rows, four depths) transposed in registers, four
-    // times fewer memory operations than the element loop below (7% of a product).
-    const float* src = a.data + row * a.stride + depth;
-    for (; k0 + 4 <= kc; k0 += 4) {
-      for (int g = 0; g < kMr; g += 4) {
-        __m128 r0 = _mm_loadu_ps(src + (g + 0) * a.stride + k0);
-        __m128 r1 = _mm_loadu_ps(src + (g + 1) * a.stride + k0);
-        __m128 r2 = _mm_loadu_ps(src + (g + 2) * a.stride + k0);
-        __m128 r3 = _mm_loadu_ps(src + (g + 3) * a.stride + k0);
-        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-        _mm_storeu_ps(ap + (k0 + 0) * kMr + g, r0);
-        _mm_storeu_ps(ap + (k0 + 1) * kMr + g, r1);
-        _mm_storeu_ps(ap + (k0 + 2) * kMr + g, r2);
-        _mm_storeu_ps(ap + (k0 + 3) * kMr + g, r3);
-      }
-    }
-  }
-  for (int r = 0; r < kMr; ++r)
-    scatter_lane<kMr>(r < rows ? a.data + (row + r) * a.stride + depth : nullptr, k0, kc, ap, r);
+  interleave_lines<kMr>(a.data + row * a.stride + depth, a.stride, rows, kc, ap);
 }
 
 // bp[k * kNr + j] = op(B)(depth + k, col + j), columns past `cols` zero.
@@ -116,8 +124,7 @@ void pack_b(MatrixView<const float> b, Op op, Eigen::Index col, int cols, Eigen:
     return;
   }
   // op(B)(k, j) = B(j, k): column j of the panel is row col + j of B
-  for (int j = 0; j < kNr; ++j)
-    scatter_lane<kNr>(j < cols ? b.data + (col + j) * b.stride + depth : nullptr, 0, kc, bp, j);
+  interleave_lines<kNr>(b.data + col * b.stride + depth, b.stride, cols, kc, bp);
 }
 
 // How a tile of C starts: overwritten, added to, or overwritten by bias + product.
