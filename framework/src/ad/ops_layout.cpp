@@ -48,12 +48,19 @@ BasicVar<T> concat(std::span<const BasicVar<T>> xs, bool by_cols) {
   for (const BasicVar<T>& x : xs) {
     const MatrixT<T>& v = tape.value(x.id);
     n.index.push_back(static_cast<int>(offset));
-    if (by_cols) {
-      n.value.middleCols(offset, v.cols()) = v;
-      offset += v.cols();
-    } else {
-      n.value.middleRows(offset, v.rows()) = v;
-      offset += v.rows();
+    if (!by_cols) n.value.middleRows(offset, v.rows()) = v;
+    offset += by_cols ? v.cols() : v.rows();
+  }
+  if (by_cols) {
+    // Row by row, each input's few columns copied in a plain loop: Eigen's
+    // assignment to a column block of a row-major matrix costs several times more
+    // when the blocks are narrow (the critic's [tanh(a), one-hot(o)] rows).
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const MatrixT<T>& v = tape.value(xs[k].id);
+      const T* in = v.data();
+      T* out = n.value.data() + n.index[k];
+      for (Index r = 0; r < rows; ++r, in += v.cols(), out += cols)
+        for (Index c = 0; c < v.cols(); ++c) out[c] = in[c];
     }
   }
   return tape.last();
