@@ -45,6 +45,8 @@ template <class T>
 BasicVar<T> BasicOptionCritic<T>::from_state_share(BasicVar<T> share, BasicVar<T> action, std::span<const int> option,
                                                    std::span<const int> task) const {
   if (share.rows() != action.rows()) throw std::invalid_argument("mpo critic: one action per state share needed");
+  // Without hidden head layers the torso's last layer and the output go as one node.
+  if (heads_.size() == 1) return torso_.with_leading(action_inputs(action, option, task), share, heads_.back(), task);
   return heads(torso_.with_leading(action_inputs(action, option, task), share), task);
 }
 

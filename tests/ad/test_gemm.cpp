@@ -185,6 +185,79 @@ TEST_CASE("float linear_elu equals elu(linear) in values and gradients") {
   }
 }
 
+// linear_elu_head (the output layer reduced in the product's store, the hidden layer
+// never written) against multi_head_linear(linear_elu(...)) without gradients: in
+// float bit for bit where the packed kernel runs (a partial tile, two depth blocks so
+// the reduction waits for the last, a bias matrix, one head or three interleaved),
+// to rounding on the other paths (a hidden layer narrower than a vector, double);
+// with gradients it is the two ops (same values and parameter gradients); bad heads
+// throw.
+template <class T>
+void check_linear_elu_head(int m, int n, int k, int heads, bool bias_matrix, bool exact) {
+  CAPTURE(m);
+  CAPTURE(n);
+  CAPTURE(k);
+  CAPTURE(heads);
+  CAPTURE(bias_matrix);
+  Rng rng(14);
+  using M = MatrixT<T>;
+  const M x = random_float(rng, m, k).cast<T>(), w = (random_float(rng, k, n) * 0.2f).cast<T>();
+  const M b = random_float(rng, bias_matrix ? m : 1, n).cast<T>();
+  const M hw = random_float(rng, heads * n, 1).cast<T>(), hb = random_float(rng, heads, 1).cast<T>();
+  std::vector<int> head(static_cast<std::size_t>(m));
+  for (int r = 0; r < m; ++r) head[std::size_t(r)] = (r * 7) % heads;
+  BasicTape<T> fused_tape, plain_tape;
+  fused_tape.set_requires_grad(false);
+  plain_tape.set_requires_grad(false);
+  const auto fused = linear_elu_head(fused_tape.constant(x), fused_tape.constant(w), fused_tape.constant(b),
+                                     fused_tape.constant(hw), fused_tape.constant(hb), std::span<const int>(head));
+  const auto plain = multi_head_linear(linear_elu(plain_tape.constant(x), plain_tape.constant(w), plain_tape.constant(b)),
+                                       plain_tape.constant(hw), plain_tape.constant(hb), std::span<const int>(head));
+  CHECK(fused_tape.size() == 6);  // five leaves and one node: the hidden layer is not a node
+  const double error = (fused_tape.value(fused) - plain_tape.value(plain)).template cast<double>().cwiseAbs().maxCoeff();
+  if (exact)
+    CHECK(error == 0.0);
+  else
+    CHECK(error <= 1e-5);
+  CHECK(plain_tape.value(plain).col(0).maxCoeff() - plain_tape.value(plain).col(0).minCoeff() > 1e-2);
+}
+
+TEST_CASE("linear_elu_head equals the elu layer and the head as two ops") {
+  for (int heads : {1, 3}) {
+    check_linear_elu_head<float>(37, 45, 300, heads, false, true);
+    check_linear_elu_head<float>(100, 256, 256, heads, true, true);
+    check_linear_elu_head<float>(13, 33, 513, heads, false, true);
+    check_linear_elu_head<float>(20, 7, 30, heads, false, false);
+    check_linear_elu_head<double>(37, 45, 300, heads, true, false);
+  }
+  // With gradients: the same values and parameter gradients as the two ops.
+  Rng rng(15);
+  const Matrix x = random_float(rng, 30, 40), w = random_float(rng, 40, 20), b = random_float(rng, 1, 20);
+  const Matrix hw = random_float(rng, 40, 1), hb = random_float(rng, 2, 1);
+  const std::vector<int> head{0, 1, 1, 0, 1, 0, 0, 1, 1, 1, 0, 0, 1, 0, 1, 0, 1, 1, 0, 0, 1, 0, 1, 1, 0, 1, 0, 0, 1, 1};
+  Parameter pw{"w", w, Matrix::Zero(40, 20)}, ph{"h", hw, Matrix::Zero(40, 1)};
+  Parameter qw = pw, qh = ph;
+  Tape fused_tape, plain_tape;
+  const Var fused = linear_elu_head(fused_tape.constant(x), fused_tape.param(pw), fused_tape.constant(b),
+                                    fused_tape.param(ph), fused_tape.constant(hb), std::span<const int>(head));
+  const Var plain = multi_head_linear(linear_elu(plain_tape.constant(x), plain_tape.param(qw), plain_tape.constant(b)),
+                                      plain_tape.param(qh), plain_tape.constant(hb), std::span<const int>(head));
+  CHECK(fused_tape.value(fused) == plain_tape.value(plain));
+  fused_tape.backward(sum(fused));
+  plain_tape.backward(sum(plain));
+  CHECK(pw.grad == qw.grad);
+  CHECK(ph.grad == qh.grad);
+  Tape tape;
+  tape.set_requires_grad(false);
+  const std::vector<int> bad(30, 2);
+  CHECK_THROWS_AS(linear_elu_head(tape.constant(x), tape.constant(w), tape.constant(b), tape.constant(hw),
+                                  tape.constant(hb), std::span<const int>(bad)),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(linear_elu_head(tape.constant(x), tape.constant(w), tape.constant(b), tape.constant(x),
+                                  tape.constant(hb), std::span<const int>(head)),
+                  std::invalid_argument);
+}
+
 // multi_head_linear in float (its products through the tape's gemm: narrow outputs
 // here) against the same op in double: values and every gradient, rows of three
 // heads interleaved so the grouped copies are exercised, and rows of one head in place.

@@ -76,6 +76,40 @@ TEST_CASE("modules: Mlp leading / with_leading equals the network on the concate
   }
 }
 
+// with_leading followed by a one-column multi-head layer: the torso's last elu layer
+// and the head as one linear_elu_head node give the network's values (no gradients)
+// and its parameter gradients (recording).
+TEST_CASE("modules: Mlp with_leading and a scalar head equals the head on with_leading") {
+  Rng rng(25);
+  ParameterSetD params;
+  MlpD mlp(params, "mlp", 5, {6, 4}, rng, {.layer_norm_tanh_first = true, .activate_final = true});
+  MultiHeadLinearD head(params, "head", 4, 1, 2, rng);
+  const MatrixD u = random_matrix(rng, 2, 3), v = random_matrix(rng, 6, 2);
+  const std::vector<int> state{0, 1, 0, 1, 0, 1}, task{1, 0, 0, 1, 1, 0};
+  for (bool record : {false, true}) {
+    CAPTURE(record);
+    TapeD tape, fused_tape;
+    tape.set_requires_grad(record);
+    fused_tape.set_requires_grad(record);
+    params.zero_grad();
+    const VarD plain = head(mlp.with_leading(tape.constant(v), gather_rows(mlp.leading(tape.constant(u)), state)), task);
+    if (record) tape.backward(sum(plain));
+    std::vector<MatrixD> plain_grads;
+    for (const ParameterD& p : params) plain_grads.push_back(p.grad);
+    params.zero_grad();
+    const VarD fused = mlp.with_leading(fused_tape.constant(v), gather_rows(mlp.leading(fused_tape.constant(u)), state),
+                                        head, task);
+    CHECK((fused_tape.value(fused) - tape.value(plain)).cwiseAbs().maxCoeff() < 1e-12);
+    if (!record) continue;
+    fused_tape.backward(sum(fused));
+    std::size_t i = 0;
+    for (const ParameterD& p : params) {
+      INFO(p.name);
+      CHECK((p.grad - plain_grads[i++]).cwiseAbs().maxCoeff() < 1e-12);
+    }
+  }
+}
+
 TEST_CASE("modules: input gradients (Linear, LayerNorm, Mlp, MultiHeadLinear)") {
   Rng rng(22);
   ParameterSetD params;

@@ -140,9 +140,17 @@ inline __m512 finish(__m512 v) {
 // of A and a panel of B (row k at bp + k * ldb: kNr when packed);
 // with Start::kBias, bias points at the tile's first entry of the bias row (stride 0)
 // or of the bias matrix (stride: its row distance).
+// A strip's share of a RowDot: each row's weights and a 16-lane partial sum per row,
+// carried across the strip's panels (the tile's entries are reduced instead of stored).
+struct StripDot {
+  const float* weights[kMr];
+  alignas(64) float partial[kMr][16];
+};
+
 template <Start start, Epilogue epilogue>
 inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, Eigen::Index ldb, float* c,
-                         Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride) {
+                         Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride,
+                         StripDot* dot, Eigen::Index col) {
   __m512 acc[kMr][2];
 #pragma GCC unroll 12
   for (int r = 0; r < kMr; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
@@ -179,8 +187,18 @@ inline void micro_kernel(int kc, const float* __restrict ap, const float* __rest
           base1 = _mm512_loadu_ps(bias + r * bias_stride + 16);
         }
       }
-      _mm512_storeu_ps(p, finish<epilogue>(_mm512_add_ps(base0, acc[r][0])));
-      _mm512_storeu_ps(p + 16, finish<epilogue>(_mm512_add_ps(base1, acc[r][1])));
+      const __m512 v0 = finish<epilogue>(_mm512_add_ps(base0, acc[r][0]));
+      const __m512 v1 = finish<epilogue>(_mm512_add_ps(base1, acc[r][1]));
+      if (dot != nullptr) {
+        // columns col + l, then col + 16 + l: the narrow product's order
+        __m512 sum = _mm512_load_ps(dot->partial[r]);
+        sum = _mm512_fmadd_ps(v0, _mm512_loadu_ps(dot->weights[r] + col), sum);
+        sum = _mm512_fmadd_ps(v1, _mm512_loadu_ps(dot->weights[r] + col + 16), sum);
+        _mm512_store_ps(dot->partial[r], sum);
+        continue;
+      }
+      _mm512_storeu_ps(p, v0);
+      _mm512_storeu_ps(p + 16, v1);
     }
     return;
   }
@@ -197,8 +215,17 @@ inline void micro_kernel(int kc, const float* __restrict ap, const float* __rest
         base1 = _mm512_maskz_loadu_ps(m1, bias + r * bias_stride + 16);
       }
     }
-    _mm512_mask_storeu_ps(p, m0, finish<epilogue>(_mm512_add_ps(base0, acc[r][0])));
-    _mm512_mask_storeu_ps(p + 16, m1, finish<epilogue>(_mm512_add_ps(base1, acc[r][1])));
+    const __m512 v0 = finish<epilogue>(_mm512_add_ps(base0, acc[r][0]));
+    const __m512 v1 = finish<epilogue>(_mm512_add_ps(base1, acc[r][1]));
+    if (dot != nullptr) {
+      __m512 sum = _mm512_load_ps(dot->partial[r]);
+      sum = _mm512_fmadd_ps(v0, _mm512_maskz_loadu_ps(m0, dot->weights[r] + col), sum);
+      sum = _mm512_fmadd_ps(v1, _mm512_maskz_loadu_ps(m1, dot->weights[r] + col + 16), sum);
+      _mm512_store_ps(dot->partial[r], sum);
+      continue;
+    }
+    _mm512_mask_storeu_ps(p, m0, v0);
+    _mm512_mask_storeu_ps(p + 16, m1, v1);
   }
 }
 
@@ -216,9 +243,10 @@ inline std::pair<int, int> share(int count, int part, int parts) {
 
 // One micro-kernel call with the start and epilogue as compile-time choices.
 inline void run_tile(Start start, Epilogue epilogue, int kc, const float* ap, const float* bp, Eigen::Index ldb,
-                     float* c, Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride) {
+                     float* c, Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride,
+                     StripDot* dot, Eigen::Index col) {
   auto call = [&]<Start s, Epilogue e>() {
-    micro_kernel<s, e>(kc, ap, bp, ldb, c, ldc, rows, cols, bias, bias_stride);
+    micro_kernel<s, e>(kc, ap, bp, ldb, c, ldc, rows, cols, bias, bias_stride, dot, col);
   };
   if (epilogue == Epilogue::kElu) {
     switch (start) {
@@ -235,7 +263,8 @@ inline void run_tile(Start start, Epilogue epilogue, int kc, const float* ap, co
 }
 
 void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
-                 bool accumulate, const float* bias, Eigen::Index bias_stride, Epilogue epilogue) {
+                 bool accumulate, const float* bias, Eigen::Index bias_stride, Epilogue epilogue,
+                 const RowDot<float>* row_dot) {
   const Eigen::Index m = c.rows, n = c.cols;
   const Eigen::Index depth_total = op_a == Op::kNone ? a.cols : a.rows;
   const int panels = int((n + kNr - 1) / kNr);
@@ -272,17 +301,32 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
     };
     auto multiply_strips = [&](int part, int parts) {
       alignas(64) float ap[kMr * kKc];
+      StripDot strip_dot;
       const auto [begin, end] = share(strips, part, parts);
       for (int s = begin; s < end; ++s) {
         const Eigen::Index row = Eigen::Index(s) * kMr;
         const int rows = int(std::min<Eigen::Index>(kMr, m - row));
         pack_a(a, op_a, row, rows, depth, kc, ap);
+        StripDot* dot = nullptr;
+        if (row_dot != nullptr && depth + kc == depth_total) {  // the dot reads finished entries only
+          dot = &strip_dot;
+          for (int r = 0; r < kMr; ++r) {
+            const int h = r < rows && row_dot->head != nullptr ? row_dot->head[row + r] : 0;
+            dot->weights[r] = row_dot->weights + h * row_dot->weight_stride;
+            for (float& v : dot->partial[r]) v = 0.0f;
+          }
+        }
         for (int p = 0; p < panels; ++p) {
           const Eigen::Index col = Eigen::Index(p) * kNr;
           const float* panel = direct_b ? b.data + depth * b.stride + col : bp + std::size_t(p) * kKc * kNr;
           const int cols = int(std::min<Eigen::Index>(kNr, n - col));
           run_tile(start, last, kc, ap, panel, direct_b ? b.stride : kNr, c.data + row * c.stride + col, c.stride,
-                   rows, cols, bias != nullptr ? bias + row * bias_stride + col : nullptr, bias_stride);
+                   rows, cols, bias != nullptr ? bias + row * bias_stride + col : nullptr, bias_stride, dot, col);
+        }
+        if (dot == nullptr) continue;
+        for (int r = 0; r < rows; ++r) {
+          const int h = row_dot->head != nullptr ? row_dot->head[row + r] : 0;
+          row_dot->out[row + r] = row_dot->bias[h] + _mm512_reduce_add_ps(_mm512_load_ps(dot->partial[r]));
         }
       }
     };
@@ -304,9 +348,27 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
 
 }  // namespace
 
+namespace {
+
+// The RowDot of a product computed without it: c is complete, so each row's sum is
+// taken from it (by the narrow kernel where it exists).
+template <class T>
+void row_dot_from(MatrixView<const T> c, const RowDot<T>& dot) {
+  for (Eigen::Index i = 0; i < c.rows; ++i) {
+    const int h = dot.head != nullptr ? dot.head[i] : 0;
+    const MatrixView<const T> row{c.data + i * c.stride, 1, c.cols, c.stride};
+    const MatrixView<const T> w{dot.weights + h * dot.weight_stride, c.cols, 1, 1};
+    MatrixView<T> out{dot.out + i, 1, 1, 1};
+    gemm<T>(row, Op::kNone, w, Op::kNone, out, false, dot.bias + h);
+  }
+}
+
+}  // namespace
+
 template <class T>
 void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
-          MatrixView<T> c, bool accumulate, const T* bias, Epilogue epilogue, Eigen::Index bias_stride) {
+          MatrixView<T> c, bool accumulate, const T* bias, Epilogue epilogue, Eigen::Index bias_stride,
+          const RowDot<T>* row_dot) {
   const Eigen::Index m = op_a == Op::kNone ? a.rows : a.cols;
   const Eigen::Index depth = op_a == Op::kNone ? a.cols : a.rows;
   const Eigen::Index depth_b = op_b == Op::kNone ? b.rows : b.cols;
@@ -319,20 +381,22 @@ void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identi
     if (depth > 0 && n < 16) {
       const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : Eigen::nbThreads();
       narrow_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue, threads);
+      if (row_dot != nullptr) row_dot_from<T>(c, *row_dot);
       return;
     }
     if (depth > 0 && macs >= kMinMacs) {
-      packed_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue);
+      packed_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue, row_dot);
       return;
     }
   }
 #endif
   eigen_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue);
+  if (row_dot != nullptr) row_dot_from<T>(c, *row_dot);
 }
 
 template void gemm<float>(MatrixView<const float>, Op, MatrixView<const float>, Op, MatrixView<float>, bool,
-                          const float*, Epilogue, Eigen::Index);
+                          const float*, Epilogue, Eigen::Index, const RowDot<float>*);
 template void gemm<double>(MatrixView<const double>, Op, MatrixView<const double>, Op, MatrixView<double>, bool,
-                           const double*, Epilogue, Eigen::Index);
+                           const double*, Epilogue, Eigen::Index, const RowDot<double>*);
 
 }  // namespace ho2::detail

@@ -116,6 +116,22 @@ BasicVar<T> BasicMlp<T>::with_leading(BasicVar<T> v, BasicVar<T> share) const {
 }
 
 template <class T>
+BasicVar<T> BasicMlp<T>::with_leading(BasicVar<T> v, BasicVar<T> share, const BasicMultiHeadLinear<T>& head,
+                                     std::span<const int> task) const {
+  const bool fused = layers_.size() >= 2 && options_.activate_final && options_.activation == Activation::Elu &&
+                     head.out() == 1;
+  if (!fused) return head(with_leading(v, share), task);
+  if (v.cols() > layers_.front().weight().value.rows())
+    throw std::invalid_argument("Mlp: trailing inputs wider than the input");
+  BasicTape<T>& tape = *v.tape;
+  BasicVar<T> x = layer_output(0, v, &share);
+  for (std::size_t i = 1; i + 1 < layers_.size(); ++i) x = layer_output(i, x, nullptr);
+  const BasicLinear<T>& last = layers_.back();
+  return linear_elu_head(x, tape.param(last.weight()), tape.param(last.bias()), tape.param(head.weight()),
+                         tape.param(head.bias()), task);
+}
+
+template <class T>
 BasicMultiHeadLinear<T>::BasicMultiHeadLinear(BasicParameterSet<T>& params, const std::string& name, int in, int out,
                                               int heads, Rng& rng)
     : weight_(&params.add(name + ".weight", heads * in, out)), bias_(&params.add(name + ".bias", heads, out)) {

@@ -120,11 +120,10 @@ BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b) {
 
 namespace {
 
-// x W + b, with the epilogue applied as the product is stored (one output pass).
+// The checks of x W + b; returns the bias stride for detail::gemm (0: a bias row).
 template <class T>
-BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue epilogue,
-                  detail::BackwardFn<T> backward, const char* name) {
-  BasicTape<T>& tape = *x.tape;
+Eigen::Index checked_dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, const char* name) {
+  const BasicTape<T>& tape = *x.tape;
   if (w.tape != x.tape || b.tape != x.tape) throw std::invalid_argument(std::string("ad: ") + name + ": Vars on different tapes");
   const MatrixT<T>& xv = tape.value(x.id);
   const MatrixT<T>& wv = tape.value(w.id);
@@ -132,10 +131,21 @@ BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue 
   if (xv.cols() != wv.rows()) throw std::invalid_argument(std::string("ad: ") + name + ": inner dimensions differ");
   if ((bv.rows() != 1 && bv.rows() != xv.rows()) || bv.cols() != wv.cols())
     throw std::invalid_argument(std::string("ad: ") + name + ": bias must be 1 x cols(w) or rows(x) x cols(w)");
+  return bv.rows() == 1 && xv.rows() != 1 ? 0 : bv.cols();
+}
+
+// x W + b, with the epilogue applied as the product is stored (one output pass).
+template <class T>
+BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue epilogue,
+                  detail::BackwardFn<T> backward, const char* name) {
+  const Eigen::Index bias_stride = checked_dense(x, w, b, name);
+  BasicTape<T>& tape = *x.tape;
+  const MatrixT<T>& xv = tape.value(x.id);
+  const MatrixT<T>& wv = tape.value(w.id);
   detail::Node<T>& n = tape.push_node(backward, {x.id, w.id, b.id});
   n.value.resize(xv.rows(), wv.cols());
-  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, bv.data(), epilogue,
-               bv.rows() == 1 && xv.rows() != 1 ? 0 : bv.cols());
+  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, tape.value(b.id).data(), epilogue,
+               bias_stride);
   return tape.last();
 }
 
@@ -152,6 +162,36 @@ BasicVar<T> linear_elu(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b) {
 }
 
 template <class T>
+BasicVar<T> linear_elu_head(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, BasicVar<T> head_weight,
+                            BasicVar<T> head_bias, std::span<const int> head) {
+  BasicTape<T>& tape = *x.tape;
+  for (BasicVar<T> v : {x, w, b, head_weight, head_bias})
+    if (v.tape != x.tape) throw std::invalid_argument("ad: linear_elu_head: Vars on different tapes");
+  if (tape.requires_grad(x) || tape.requires_grad(w) || tape.requires_grad(b) || tape.requires_grad(head_weight) ||
+      tape.requires_grad(head_bias))
+    return multi_head_linear(linear_elu(x, w, b), head_weight, head_bias, head);
+  const Eigen::Index bias_stride = checked_dense(x, w, b, "linear_elu_head");
+  const MatrixT<T>& xv = tape.value(x.id);
+  const MatrixT<T>& wv = tape.value(w.id);
+  const MatrixT<T>& hw = tape.value(head_weight.id);
+  const MatrixT<T>& hb = tape.value(head_bias.id);
+  const Eigen::Index heads = hb.rows();
+  if (hb.cols() != 1 || hw.cols() != 1 || hw.rows() != heads * wv.cols())
+    throw std::invalid_argument("ad: linear_elu_head: head_weight must be (H * cols(w)) x 1 with head_bias H x 1");
+  if (static_cast<Eigen::Index>(head.size()) != xv.rows())
+    throw std::invalid_argument("ad: linear_elu_head: one head per row needed");
+  for (int h : head)
+    if (h < 0 || h >= heads) throw std::invalid_argument("ad: linear_elu_head: head index out of range");
+  detail::Node<T>& n = tape.push_node(nullptr, {x.id, w.id, b.id, head_weight.id, head_bias.id});
+  n.aux.resize(xv.rows(), wv.cols());  // the hidden layer's buffer; its final entries are not written
+  n.value.resize(xv.rows(), 1);
+  const detail::RowDot<T> dot{hw.data(), wv.cols(), hb.data(), heads > 1 ? head.data() : nullptr, n.value.data()};
+  detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.aux), false, tape.value(b.id).data(),
+               detail::Epilogue::kElu, bias_stride, &dot);
+  return tape.last();
+}
+
+template <class T>
 BasicVar<T> transpose(BasicVar<T> x) {
   BasicTape<T>& tape = *x.tape;
   detail::Node<T>& n = tape.push_node(&transpose_backward<T>, {x.id});
@@ -164,6 +204,7 @@ BasicVar<T> transpose(BasicVar<T> x) {
   template BasicVar<T> add_bias(BasicVar<T>, BasicVar<T>);   \
   template BasicVar<T> linear(BasicVar<T>, BasicVar<T>, BasicVar<T>); \
   template BasicVar<T> linear_elu(BasicVar<T>, BasicVar<T>, BasicVar<T>); \
+  template BasicVar<T> linear_elu_head(BasicVar<T>, BasicVar<T>, BasicVar<T>, BasicVar<T>, BasicVar<T>, std::span<const int>); \
   template BasicVar<T> transpose(BasicVar<T>);
 HO2_INSTANTIATE(float)
 HO2_INSTANTIATE(double)

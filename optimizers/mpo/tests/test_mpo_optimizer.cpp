@@ -208,12 +208,16 @@ TEST_CASE("a step gives the same result with one kernel thread and with two") {
 // The E-step evaluates the target critic from each state's share of the first layer
 // (computed once per state, BasicOptionCritic::state_share): the same Q as the whole
 // critic on [observation, tanh(action), one-hot(option)], with options, several task
-// heads and hidden head layers, and every row of a state's samples using its share.
+// heads, with hidden head layers and without (then the torso's last layer and the
+// output are one linear_elu_head node), and every row of a state's samples using its
+// share.
 TEST_CASE("critic: Q from the state share equals Q on the whole input") {
+ for (const std::vector<int>& head : {std::vector<int>{5}, std::vector<int>{}}) {
+  CAPTURE(head.size());
   ho2::Rng rng(31);
   ho2::ParameterSetD params;
   const ho2::mpo::CriticShape shape{.observation_size = 4, .action_size = 2, .num_options = 3, .num_tasks = 2,
-                                    .torso = {8, 6}, .head = {5}};
+                                    .torso = {8, 6}, .head = head};
   const ho2::mpo::BasicOptionCritic<double> critic(params, shape, rng);
   const int states = 3, samples = 4;  // sample-major: row j * states + s belongs to state s
   ho2::MatrixD obs(states, 4), action(states * samples, 2), tiled(states * samples, 4);
@@ -237,4 +241,5 @@ TEST_CASE("critic: Q from the state share equals Q on the whole input") {
   CHECK(whole.col(0).maxCoeff() - whole.col(0).minCoeff() > 1e-3);  // the rows differ
   CHECK_THROWS_AS(critic.from_state_share(ho2::slice_rows(share, 0, 2), tape.constant(action), option, task),
                   std::invalid_argument);
+ }
 }

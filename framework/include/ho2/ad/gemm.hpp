@@ -34,6 +34,22 @@ enum class Op { kNone, kTranspose };
 // What the product's store applies to every finished entry of c.
 enum class Epilogue { kNone, kElu };  // kElu: max(v, 0) + exp(min(v, 0)) - 1
 
+// A one-column output layer reduced from the finished entries of c as they are
+// stored (the scalar head on a torso's last layer, fused with it): out[i] = bias[h] +
+// sum_j c(i, j) * weights[h * weight_stride + j] with h = head[i] (head null: h = 0),
+// summed like the narrow-output product of c by that column, so the result equals
+// that product bit for bit where both run the AVX-512 kernels. The packed kernel then
+// does not write c's final entries (c must still be a buffer of c's shape: earlier
+// depth blocks accumulate in it).
+template <class T>
+struct RowDot {
+  const T* weights;
+  Eigen::Index weight_stride;
+  const T* bias;
+  const int* head;
+  T* out;
+};
+
 // c = op_a(a) * op_b(b), or c += op_a(a) * op_b(b) when `accumulate`, or with a bias
 // (not accumulating) c = bias + op_a(a) * op_b(b) in the same pass, the bias a row of
 // cols(c) values (bias_stride 0) or a rows(c) x cols(c) matrix whose rows are
@@ -41,9 +57,10 @@ enum class Epilogue { kNone, kElu };  // kElu: max(v, 0) + exp(min(v, 0)) - 1
 // activation). c must already have the product's shape. Threads over rows of c
 // (ho2::num_threads()) when the product is large and the caller is not inside a
 // parallel region. T is taken from c; a and b may be views of mutable or const matrices.
+// row_dot (optional) adds the fused output layer above.
 template <class T>
 void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
           MatrixView<T> c, bool accumulate, const T* bias = nullptr, Epilogue epilogue = Epilogue::kNone,
-          Eigen::Index bias_stride = 0);
+          Eigen::Index bias_stride = 0, const RowDot<T>* row_dot = nullptr);
 
 }  // namespace ho2::detail

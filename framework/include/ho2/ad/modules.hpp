@@ -63,6 +63,9 @@ struct MlpOptions {
   bool activate_final = false;  // also activate the last layer (torsos), not for heads
 };
 
+template <class T>
+class BasicMultiHeadLinear;
+
 // Stack of Linear layers "<name>.<i>" of widths in -> sizes[0] -> ... -> sizes.back().
 template <class T>
 class BasicMlp {
@@ -80,6 +83,11 @@ class BasicMlp {
   // shared part is not recomputed per row.
   BasicVar<T> leading(BasicVar<T> u) const;
   BasicVar<T> with_leading(BasicVar<T> v, BasicVar<T> share) const;
+  // head(with_leading(v, share), task) for a one-column head (a critic's Q): when the
+  // last layer is an elu layer, it and the head are one linear_elu_head node, which
+  // without gradients never writes the last hidden layer.
+  BasicVar<T> with_leading(BasicVar<T> v, BasicVar<T> share, const BasicMultiHeadLinear<T>& head,
+                           std::span<const int> task) const;
   // Output width.
   int out() const { return out_; }
 
@@ -105,6 +113,12 @@ class BasicMultiHeadLinear {
   BasicVar<T> operator()(BasicVar<T> x, std::span<const int> task) const;
   // Number of heads.
   int heads() const { return static_cast<int>(bias_->value.rows()); }
+  // Output width.
+  int out() const { return static_cast<int>(bias_->value.cols()); }
+  // The (H * in) x out weight.
+  BasicParameter<T>& weight() const { return *weight_; }
+  // The H x out bias.
+  BasicParameter<T>& bias() const { return *bias_; }
 
  private:
   BasicParameter<T>* weight_;

@@ -33,6 +33,14 @@ template <class T> BasicVar<T> linear(BasicVar<T> x, BasicVar<T> w, BasicVar<T> 
 // elu(x W + b) as one node, the activation applied as the product is stored and the
 // backward reading the output only: same values and gradients as elu(linear(x, W, b)).
 template <class T> BasicVar<T> linear_elu(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b);
+// A torso's last elu layer and a one-column per-row head on it, Q = elu(x W + b) w_h +
+// c_h with h = head[r] (head_weight (H * cols(W)) x 1, head_bias H x 1): the same
+// values as multi_head_linear(linear_elu(x, W, b), head_weight, head_bias, head). When
+// no input records a gradient (target networks) it is one product whose store reduces
+// each row into its Q and never writes the hidden layer; otherwise it is those two ops.
+template <class T>
+BasicVar<T> linear_elu_head(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, BasicVar<T> head_weight,
+                            BasicVar<T> head_bias, std::span<const int> head);
 // Transpose.
 template <class T> BasicVar<T> transpose(BasicVar<T> x);
 
