@@ -136,10 +136,6 @@ inline __m512 finish(__m512 v) {
   return v;
 }
 
-// C tile (rows x cols of a kMr x kNr tile at c) = or += the product of a packed strip
-// of A and a panel of B (row k at bp + k * ldb: kNr when packed);
-// with Start::kBias, bias points at the tile's first entry of the bias row (stride 0)
-// or of the bias matrix (stride: its row distance).
 // A strip's share of a RowDot: each row's weights and a 16-lane partial sum per row,
 // carried across the strip's panels (the tile's entries are reduced instead of stored).
 struct StripDot {
@@ -147,6 +143,32 @@ struct StripDot {
   alignas(64) float partial[kMr][16];
 };
 
+// Row r of a finished tile: v0, v1 (columns col .. col + 31, lanes past m0 / m1 off)
+// stored at p, or with a RowDot added to the row's partial sum instead, columns
+// col + l then col + 16 + l (the narrow product's order).
+template <bool masked>
+inline void emit_row(float* p, __m512 v0, __m512 v1, __mmask16 m0, __mmask16 m1, StripDot* dot, int r,
+                     Eigen::Index col) {
+  if (dot != nullptr) {
+    const float* w = dot->weights[r] + col;
+    const __m512 w0 = masked ? _mm512_maskz_loadu_ps(m0, w) : _mm512_loadu_ps(w);
+    const __m512 w1 = masked ? _mm512_maskz_loadu_ps(m1, w + 16) : _mm512_loadu_ps(w + 16);
+    _mm512_store_ps(dot->partial[r], _mm512_fmadd_ps(v1, w1, _mm512_fmadd_ps(v0, w0, _mm512_load_ps(dot->partial[r]))));
+    return;
+  }
+  if constexpr (masked) {
+    _mm512_mask_storeu_ps(p, m0, v0);
+    _mm512_mask_storeu_ps(p + 16, m1, v1);
+  } else {
+    _mm512_storeu_ps(p, v0);
+    _mm512_storeu_ps(p + 16, v1);
+  }
+}
+
+// C tile (rows x cols of a kMr x kNr tile at c) = or += the product of a packed strip
+// of A and a panel of B (row k at bp + k * ldb: kNr when packed);
+// with Start::kBias, bias points at the tile's first entry of the bias row (stride 0)
+// or of the bias matrix (stride: its row distance).
 template <Start start, Epilogue epilogue>
 inline void micro_kernel(int kc, const float* __restrict ap, const float* __restrict bp, Eigen::Index ldb, float* c,
                          Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride,
@@ -187,18 +209,8 @@ inline void micro_kernel(int kc, const float* __restrict ap, const float* __rest
           base1 = _mm512_loadu_ps(bias + r * bias_stride + 16);
         }
       }
-      const __m512 v0 = finish<epilogue>(_mm512_add_ps(base0, acc[r][0]));
-      const __m512 v1 = finish<epilogue>(_mm512_add_ps(base1, acc[r][1]));
-      if (dot != nullptr) {
-        // columns col + l, then col + 16 + l: the narrow product's order
-        __m512 sum = _mm512_load_ps(dot->partial[r]);
-        sum = _mm512_fmadd_ps(v0, _mm512_loadu_ps(dot->weights[r] + col), sum);
-        sum = _mm512_fmadd_ps(v1, _mm512_loadu_ps(dot->weights[r] + col + 16), sum);
-        _mm512_store_ps(dot->partial[r], sum);
-        continue;
-      }
-      _mm512_storeu_ps(p, v0);
-      _mm512_storeu_ps(p + 16, v1);
+      emit_row<false>(p, finish<epilogue>(_mm512_add_ps(base0, acc[r][0])),
+                      finish<epilogue>(_mm512_add_ps(base1, acc[r][1])), m0, m1, dot, r, col);
     }
     return;
   }
@@ -215,17 +227,8 @@ inline void micro_kernel(int kc, const float* __restrict ap, const float* __rest
         base1 = _mm512_maskz_loadu_ps(m1, bias + r * bias_stride + 16);
       }
     }
-    const __m512 v0 = finish<epilogue>(_mm512_add_ps(base0, acc[r][0]));
-    const __m512 v1 = finish<epilogue>(_mm512_add_ps(base1, acc[r][1]));
-    if (dot != nullptr) {
-      __m512 sum = _mm512_load_ps(dot->partial[r]);
-      sum = _mm512_fmadd_ps(v0, _mm512_maskz_loadu_ps(m0, dot->weights[r] + col), sum);
-      sum = _mm512_fmadd_ps(v1, _mm512_maskz_loadu_ps(m1, dot->weights[r] + col + 16), sum);
-      _mm512_store_ps(dot->partial[r], sum);
-      continue;
-    }
-    _mm512_mask_storeu_ps(p, m0, v0);
-    _mm512_mask_storeu_ps(p + 16, m1, v1);
+    emit_row<true>(p, finish<epilogue>(_mm512_add_ps(base0, acc[r][0])), finish<epilogue>(_mm512_add_ps(base1, acc[r][1])),
+                   m0, m1, dot, r, col);
   }
 }
 
@@ -345,10 +348,6 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
   }
 }
 #endif
-
-}  // namespace
-
-namespace {
 
 // The RowDot of a product computed without it: c is complete, so each row's sum is
 // taken from it (by the narrow kernel where it exists).
