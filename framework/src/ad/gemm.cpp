@@ -349,16 +349,19 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
 }
 #endif
 
-// The RowDot of a product computed without it: c is complete, so each row's sum is
-// taken from it (by the narrow kernel where it exists).
+// The RowDot of a product computed without it: c is complete, so the sums are taken
+// from it, one product (by the narrow kernel where it exists) per run of consecutive
+// rows with the same head (one run without heads).
 template <class T>
 void row_dot_from(MatrixView<const T> c, const RowDot<T>& dot) {
-  for (Eigen::Index i = 0; i < c.rows; ++i) {
-    const int h = dot.head != nullptr ? dot.head[i] : 0;
-    const MatrixView<const T> row{c.data + i * c.stride, 1, c.cols, c.stride};
+  auto head_of = [&](Eigen::Index i) { return dot.head != nullptr ? dot.head[i] : 0; };
+  for (Eigen::Index begin = 0, end = 0; begin < c.rows; begin = end) {
+    const int h = head_of(begin);
+    for (end = begin + 1; end < c.rows && head_of(end) == h;) ++end;
+    const MatrixView<const T> rows{c.data + begin * c.stride, end - begin, c.cols, c.stride};
     const MatrixView<const T> w{dot.weights + h * dot.weight_stride, c.cols, 1, 1};
-    MatrixView<T> out{dot.out + i, 1, 1, 1};
-    gemm<T>(row, Op::kNone, w, Op::kNone, out, false, dot.bias + h);
+    MatrixView<T> out{dot.out + begin, end - begin, 1, 1};
+    gemm<T>(rows, Op::kNone, w, Op::kNone, out, false, dot.bias + h);
   }
 }
 
