@@ -88,6 +88,20 @@ TEST_CASE("gemm reads and writes strided blocks without touching what lies besid
     const MatrixD expected = a.cast<double>() * b.middleCols(7, 64).cast<double>();
     CHECK((c.cast<double>() - expected).cwiseAbs().maxCoeff() <= 1e-6 * 51);
   }
+  {
+    // Whole strips of an untransposed A are read in place, except where its rows are
+    // 4 KiB apart (then packed): both layouts give the same bits, over two depth blocks
+    // and a remainder strip.
+    const Matrix wide = random_float(rng, 30, 1024), b = random_float(rng, 300, 64);
+    const Matrix compact = wide.leftCols(300);
+    Matrix in_place(30, 64), packed(30, 64);
+    detail::gemm(detail::view(compact), Op::kNone, detail::view(b), Op::kNone, detail::view(in_place), false);
+    const detail::MatrixView<const float> av{wide.data(), 30, 300, wide.cols()};
+    detail::gemm(av, Op::kNone, detail::view(b), Op::kNone, detail::view(packed), false);
+    CHECK(in_place == packed);
+    const MatrixD expected = compact.cast<double>() * b.cast<double>();
+    CHECK((packed.cast<double>() - expected).cwiseAbs().maxCoeff() <= 1e-6 * 301);
+  }
   const Matrix a = random_float(rng, 50, 300);  // op(A) = its left 280 columns
   const Matrix b = random_float(rng, 280, 70);
   Matrix c = random_float(rng, 60, 90);  // the product goes to rows 4..53, columns 0..69
@@ -295,16 +309,18 @@ namespace ho2 {
 namespace {
 
 // The single-precision elu (its own exponential on AVX-512, elu.hpp) against double
-// precision, from below float's exp range to large positive values: within two ulps
-// of max(1, |v|) (the formula's (max + exp) - 1 rounds at 1), and -inf, inf and NaN
-// handled (-1, inf, NaN).
+// precision, from below float's exp range to large positive values: a positive v
+// comes back unchanged, a negative one within 2^-24 of expm1(v) (half an ulp of the
+// -1 it approaches), and -inf, inf and NaN are handled (-1, inf, NaN). Values are
+// dense in [-2, 0), where the exponential's table and polynomial do their work.
 TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
   std::vector<float> v;
   for (double e = -12; e <= 3; e += 0.01) {
     v.push_back(float(std::pow(10.0, e)));
     v.push_back(-float(std::pow(10.0, e)));
   }
-  for (float s : {0.0f, -0.0f, -87.3f, -88.8f, -103.9f, -104.1f, -200.0f, -1e30f}) v.push_back(s);
+  for (float x = -2.0f; x < 0.0f; x += 1.0f / 4096.0f) v.push_back(x);
+  for (float s : {0.0f, -0.0f, -85.9f, -86.1f, -87.3f, -88.8f, -103.9f, -104.1f, -200.0f, -1e30f}) v.push_back(s);
   const Eigen::Index n = Eigen::Index(v.size());
   Tape tape;
   tape.set_requires_grad(false);
@@ -313,7 +329,10 @@ TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
     const double x = v[std::size_t(i)];
     const double exact = x > 0 ? x : std::expm1(x);
     CAPTURE(x);
-    CHECK(std::abs(double(y(0, i)) - exact) <= 2.0 * 1.1920929e-7 * std::max(1.0, std::abs(x)));
+    if (x > 0)
+      CHECK(y(0, i) == v[std::size_t(i)]);
+    else
+      CHECK(std::abs(double(y(0, i)) - exact) <= std::ldexp(1.0, -24));
   }
   const float special[] = {-INFINITY, INFINITY, NAN};
   const Matrix& s = tape.value(elu(tape.constant(Eigen::Map<const Matrix>(special, 1, 3))));

@@ -1,10 +1,10 @@
 #pragma once
-// The tape's one ELU, elu(v) = max(v, 0) + exp(min(v, 0)) - 1 (seed Table 3's
+// The tape's one ELU, elu(v) = v for v > 0 and exp(v) - 1 otherwise (seed Table 3's
 // activation), shared by the elu op and the product's fused epilogue so that both
 // give the same value for every entry. In single precision on AVX-512 the
-// exponential is exp_nonpositive below: the argument is never positive, so no
-// overflow handling is needed, and 2^n is applied by one scalef; it costs about half
-// of Eigen's general pexp, which was 7% of the learner's 256 x 256 products.
+// exponential is exp_nonpositive below, built for the epilogue: it runs after every
+// tile of the learner's 256 x 256 products, where Eigen's general pexp cost 7% of a
+// product and the Taylor series this replaces 6%.
 #include "ho2/ad/eigen_core.hpp"
 
 #include <algorithm>
@@ -18,35 +18,42 @@
 namespace ho2::detail {
 
 #if defined(__AVX512F__)
-// exp(x) for x <= 0 (and NaN): x = n ln 2 + r with n = round(x / ln 2), |r| <= ln 2 / 2,
-// ln 2 split in a high part exact in float and a low correction (Cody-Waite), then
-// exp(r) by its Taylor series to r^7 / 7! (truncation below 6e-9 relative, under
-// float's half ulp) and 2^n by scalef, which rounds to zero below float's range.
-// Arguments under -104 are clamped there (exp is 0 in float either way; -inf would
-// otherwise give inf - inf); _mm512_max_ps returns its second operand for NaN, so
-// NaN goes through.
+// exp(x) for x in [-86, 0]: x = (16 m + j) ln 2 / 16 + r with |r| <= ln 2 / 32, so
+// exp(x) = 2^m * 2^(j / 16) * exp(r): 2^(j / 16) from a 16-entry table (one register
+// permute), exp(r) - 1 by its Taylor series to r^3 / 6 (truncation below 1e-8
+// relative, under float's half ulp), 2^m added to the exponent field (2^m * [1, 2)
+// stays normal down to -86). Four FMA-unit operations fewer than a degree-7
+// polynomial over |r| <= ln 2 / 2 with a two-part ln 2 and scalef: 5.3 instead of 8.1
+// cycles per 16 values. The constant 1.5 * 2^23 added to 16 x / ln 2 leaves
+// round(16 x / ln 2) = 16 m + j in the low mantissa bits, where the permute reads j
+// (its index's low four bits) and a shift by 19 moves m to the exponent field.
 inline __m512 exp_nonpositive(__m512 x) {
-  x = _mm512_max_ps(_mm512_set1_ps(-104.0f), x);
-  const __m512 n = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)),
-                                        _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-  __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0.693145751953125f), x);  // ln 2 high: 12 significant bits
-  r = _mm512_fnmadd_ps(n, _mm512_set1_ps(1.428606765330187e-06f), r);     // ln 2 - high
-  __m512 p = _mm512_set1_ps(1.0f / 5040.0f);
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 720.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 120.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 24.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 6.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(0.5f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
-  return _mm512_scalef_ps(p, n);
+  alignas(64) static constexpr float kTwoToSixteenths[16] = {
+      0x1p+0f,         0x1.0b5586p+0f, 0x1.172b84p+0f, 0x1.2387a6p+0f, 0x1.306fe0p+0f, 0x1.3dea64p+0f,
+      0x1.4bfdaep+0f,  0x1.5ab07ep+0f, 0x1.6a09e6p+0f, 0x1.7a1148p+0f, 0x1.8ace54p+0f, 0x1.9c4918p+0f,
+      0x1.ae89fap+0f,  0x1.c199bep+0f, 0x1.d5818ep+0f, 0x1.ea4afap+0f};
+  const __m512 shifter = _mm512_set1_ps(0x1.8p+23f);
+  const __m512 s = _mm512_fmadd_ps(x, _mm512_set1_ps(0x1.715476p+4f), shifter);  // 16 / ln 2
+  const __m512 n = _mm512_sub_ps(s, shifter);                                      // 16 m + j
+  // ln 2 / 16 in float is 1.2e-10 off: r is off by |n| times that, which moves
+  // exp(x) by at most 1e-9 (largest near x = -1), under 2^-24 of the elu
+  const __m512 r = _mm512_fnmadd_ps(n, _mm512_set1_ps(0x1.62e430p-5f), x);
+  const __m512 table = _mm512_permutexvar_ps(_mm512_castps_si512(s), _mm512_load_ps(kTwoToSixteenths));
+  __m512 q = _mm512_fmadd_ps(_mm512_set1_ps(1.0f / 6.0f), r, _mm512_set1_ps(0.5f));
+  q = _mm512_mul_ps(_mm512_fmadd_ps(q, r, _mm512_set1_ps(1.0f)), r);  // exp(r) - 1
+  const __m512i scaled = _mm512_castps_si512(_mm512_fmadd_ps(table, q, table));
+  const __m512i two_to_m = _mm512_and_si512(_mm512_slli_epi32(_mm512_castps_si512(s), 19),
+                                            _mm512_set1_epi32(static_cast<int>(0xFF800000u)));
+  return _mm512_castsi512_ps(_mm512_add_epi32(scaled, two_to_m));
 }
 
-// (max(v, 0) + exp(min(v, 0))) - 1, NaN in giving NaN out (operand order of max/min).
+// v where v > 0 or NaN, exp(v) - 1 elsewhere. The exponential's argument is
+// -min(|v|, 86) (one range instruction; exp(-86) - 1 is -1 in float like any smaller
+// argument's): v itself for v in [-86, 0], and a value never used for v > 0.
 inline __m512 elu_ps(__m512 v) {
-  const __m512 zero = _mm512_setzero_ps();
-  return _mm512_sub_ps(_mm512_add_ps(_mm512_max_ps(zero, v), exp_nonpositive(_mm512_min_ps(zero, v))),
-                       _mm512_set1_ps(1.0f));
+  const __m512 argument = _mm512_range_ps(v, _mm512_set1_ps(86.0f), 0b1110);  // min |.|, sign set
+  const __mmask16 nonpositive = _mm512_cmp_ps_mask(v, _mm512_setzero_ps(), _CMP_LE_OQ);
+  return _mm512_mask_sub_ps(v, nonpositive, exp_nonpositive(argument), _mm512_set1_ps(1.0f));
 }
 #endif
 
@@ -58,7 +65,7 @@ struct EluFunctor {
 #if defined(__AVX512F__)
     if constexpr (std::is_same_v<T, float>) return _mm512_cvtss_f32(elu_ps(_mm512_set1_ps(v)));
 #endif
-    return (std::max(v, T(0)) + std::exp(std::min(v, T(0)))) - T(1);
+    return v <= T(0) ? std::exp(v) - T(1) : v;
   }
   template <class Packet>
   Packet packetOp(const Packet& v) const {
@@ -72,7 +79,7 @@ struct EluFunctor {
       return _mm512_castps512_ps128(elu_ps(_mm512_castps128_ps512(v)));
 #endif
     const Packet zero = ei::pzero(v);
-    return ei::psub(ei::padd(ei::pmax(v, zero), ei::pexp(ei::pmin(v, zero))), ei::pset1<Packet>(T(1)));
+    return ei::pselect(ei::pcmp_le(v, zero), ei::psub(ei::pexp(ei::pmin(v, zero)), ei::pset1<Packet>(T(1))), v);
   }
 };
 
