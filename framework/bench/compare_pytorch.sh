@@ -6,6 +6,12 @@
 # machine's speed favours neither side. Prints every pair's figures and ratio, then
 # per thread count the median, minimum and maximum ratio.
 #
+# Both runs of a pair are pinned to the same CPUs (taskset; pair p at T threads takes
+# T consecutive CPUs from ((p - 1) * T) mod nproc on, so that the pairs go round all
+# of them): a virtual machine's CPUs run at different speeds from minute to minute,
+# as their host's other work comes and goes, and a pair split across two of them
+# measured that difference (up to 15%) rather than the two implementations.
+#
 # PyTorch runs with one OpenBLAS thread (its intra-op threads set by the script) and
 # with the glibc malloc thresholds libho2 sets for itself (framework/src/allocator.cpp;
 # PyTorch's defaults are slower and bimodal, README "Benchmarks").
@@ -24,19 +30,27 @@ torch_script="$root/framework/bench/pytorch_mpo_flat.py"
   { echo "compare_pytorch: needs python3-torch (apt-get install python3-torch libopenblas0-pthread)" >&2; exit 1; }
 export GLIBC_TUNABLES="glibc.malloc.trim_threshold=536870912:glibc.malloc.mmap_threshold=33554432"
 
-ho2_rate() { "$bench" "mpo_flat_t$1" | awk -v k="mpo_flat_steps_per_s_t$1" '$1 == k { print $2 }'; }
+cpus=$(nproc)
+# cpu_list T P: the CPUs of pair P at T threads, comma-separated.
+cpu_list() {
+  local list="" i
+  for ((i = 0; i < $1; ++i)); do list+="${list:+,}$(((($2 - 1) * $1 + i) % cpus))"; done
+  echo "$list"
+}
+ho2_rate() { taskset -c "$2" "$bench" "mpo_flat_t$1" | awk -v k="mpo_flat_steps_per_s_t$1" '$1 == k { print $2 }'; }
 torch_rate() {
-  OPENBLAS_NUM_THREADS=1 /usr/bin/python3 "$torch_script" "$1" |
+  OPENBLAS_NUM_THREADS=1 taskset -c "$2" /usr/bin/python3 "$torch_script" "$1" |
     awk -v k="pytorch_mpo_flat_steps_per_s_t$1" '$1 == k { print $2 }'
 }
 
 for t in $counts; do
   ratios=()
   for ((p = 1; p <= pairs; ++p)); do
-    if ((p % 2)); then h=$(ho2_rate "$t"); q=$(torch_rate "$t"); else q=$(torch_rate "$t"); h=$(ho2_rate "$t"); fi
+    c=$(cpu_list "$t" "$p")
+    if ((p % 2)); then h=$(ho2_rate "$t" "$c"); q=$(torch_rate "$t" "$c"); else q=$(torch_rate "$t" "$c"); h=$(ho2_rate "$t" "$c"); fi
     r=$(awk -v h="$h" -v q="$q" 'BEGIN { printf "%.2f", h / q }')
     ratios+=("$r")
-    echo "pair_t${t}_${p} ho2 $h pytorch $q ratio $r"
+    echo "pair_t${t}_${p} cpus $c ho2 $h pytorch $q ratio $r"
   done
   printf '%s\n' "${ratios[@]}" | sort -g | awk -v t="$t" '
     { v[NR] = $1 } END {

@@ -65,6 +65,24 @@ TEST_CASE("clip_grad_norm: scales to the limit, leaves small gradients alone") {
   CHECK_THROWS_AS(clip_grad_norm(params, 0.0), std::invalid_argument);
 }
 
+TEST_CASE("grad_norm of float parameters over many blocks matches the double-precision norm") {
+  ParameterSet params;
+  Rng rng(4);
+  const struct {
+    const char* name;
+    int rows, cols;
+  } shapes[] = {{"three_blocks", 3, 1000}, {"one_partial", 1, 700}, {"sixty_four", 256, 256}};
+  for (const auto& shape : shapes) {
+    Parameter& p = params.add(shape.name, shape.rows, shape.cols);
+    for (Eigen::Index i = 0; i < p.grad.size(); ++i) p.grad.data()[i] = float(rng.normal());
+  }
+  params.add("frozen", 1, 5).grad.setConstant(100.0f);
+  params[3].trainable = false;
+  double sq = 0.0;
+  for (int i = 0; i < 3; ++i) sq += params[i].grad.cast<double>().squaredNorm();
+  CHECK(grad_norm(params) == doctest::Approx(std::sqrt(sq)).epsilon(1e-6));
+}
+
 // A small network with an Adam state that has taken a few steps.
 struct Trained {
   ParameterSet params;
