@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace ho2 {
@@ -90,17 +91,20 @@ TEST_CASE("gemm reads and writes strided blocks without touching what lies besid
   }
   {
     // Whole strips of an untransposed A are read in place, except where its rows are
-    // 4 KiB apart (then packed): both layouts give the same bits, over two depth blocks
-    // and a remainder strip.
-    const Matrix wide = random_float(rng, 30, 1024), b = random_float(rng, 300, 64);
-    const Matrix compact = wide.leftCols(300);
-    Matrix in_place(30, 64), packed(30, 64);
-    detail::gemm(detail::view(compact), Op::kNone, detail::view(b), Op::kNone, detail::view(in_place), false);
-    const detail::MatrixView<const float> av{wide.data(), 30, 300, wide.cols()};
-    detail::gemm(av, Op::kNone, detail::view(b), Op::kNone, detail::view(packed), false);
-    CHECK(in_place == packed);
-    const MatrixD expected = compact.cast<double>() * b.cast<double>();
-    CHECK((packed.cast<double>() - expected).cwiseAbs().maxCoeff() <= 1e-6 * 301);
+    // 4 KiB apart (then packed): both layouts give the same bits, over two depth blocks,
+    // for 12-row and 8-row strips (28 rows: one of 12, two of 8) and a partial one (30).
+    for (int m : {28, 30}) {
+      CAPTURE(m);
+      const Matrix wide = random_float(rng, m, 1024), b = random_float(rng, 300, 64);
+      const Matrix compact = wide.leftCols(300);
+      Matrix in_place(m, 64), packed(m, 64);
+      detail::gemm(detail::view(compact), Op::kNone, detail::view(b), Op::kNone, detail::view(in_place), false);
+      const detail::MatrixView<const float> av{wide.data(), m, 300, wide.cols()};
+      detail::gemm(av, Op::kNone, detail::view(b), Op::kNone, detail::view(packed), false);
+      CHECK(in_place == packed);
+      const MatrixD expected = compact.cast<double>() * b.cast<double>();
+      CHECK((packed.cast<double>() - expected).cwiseAbs().maxCoeff() <= 1e-6 * 301);
+    }
   }
   const Matrix a = random_float(rng, 50, 300);  // op(A) = its left 280 columns
   const Matrix b = random_float(rng, 280, 70);
@@ -119,13 +123,16 @@ TEST_CASE("gemm reads and writes strided blocks without touching what lies besid
 
 TEST_CASE("gemm gives bit-identical results with one and with two threads") {
   Rng rng(9);
-  for (Op op_a : {Op::kNone, Op::kTranspose}) {
-    const Matrix a = stored(rng, op_a, 5170, 300);
+  // 5170 rows end in a partial 12-row strip, 5164 in two 8-row strips.
+  const std::pair<Op, int> cases[] = {{Op::kNone, 5170}, {Op::kTranspose, 5170}, {Op::kNone, 5164}};
+  for (const auto& [op_a, m] : cases) {
+    const Matrix a = stored(rng, op_a, m, 300);
     for (int n : {260, 256, 3}) {  // B packed, B read in place, a narrow output
       CAPTURE(int(op_a));
+      CAPTURE(m);
       CAPTURE(n);
       const Matrix b = random_float(rng, 300, n);
-      Matrix one(5170, n), two(5170, n);
+      Matrix one(m, n), two(m, n);
       set_num_threads(1);
       detail::gemm(detail::view(a), op_a, detail::view(b), Op::kNone, detail::view(one), false);
       set_num_threads(2);

@@ -52,6 +52,7 @@ void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, 
 
 #if defined(__AVX512F__)
 constexpr int kMr = 12;   // rows of the register tile
+constexpr int kMrTail = 8;  // rows of the tile for what is left below the 12-row strips
 constexpr int kNr = 32;   // columns of the register tile: two zmm vectors
 constexpr int kKc = 256;  // depth block: a packed strip of A is kMr * kKc floats (12 KiB)
 
@@ -111,14 +112,43 @@ void interleave_lines(const float* src, Eigen::Index stride, int rows, int kc, f
   for (int r = 0; r < width; ++r) scatter_lane<width>(r < rows ? src + r * stride : nullptr, k0, kc, dst, r);
 }
 
-// ap[k * kMr + r] = op(A)(row + r, depth + k), rows past `rows` zero.
+// ap[k * mr + r] = op(A)(row + r, depth + k), rows past `rows` zero.
+template <int mr>
 void pack_a(MatrixView<const float> a, Op op, Eigen::Index row, int rows, Eigen::Index depth, int kc, float* ap) {
   if (op == Op::kTranspose) {
-    for (int k = 0; k < kc; ++k) copy_padded<kMr>(a.data + (depth + k) * a.stride + row, rows, ap + k * kMr);
+    for (int k = 0; k < kc; ++k) copy_padded<mr>(a.data + (depth + k) * a.stride + row, rows, ap + k * mr);
     return;
   }
-  interleave_lines<kMr>(a.data + row * a.stride + depth, a.stride, rows, kc, ap);
+  interleave_lines<mr>(a.data + row * a.stride + depth, a.stride, rows, kc, ap);
 }
+
+// How a product's m rows are cut into strips: `twelves` strips of kMr rows, then
+// `tail` strips of `tail_height` rows, the last one partial where m asks. A remainder
+// of 1-8 rows goes to kMrTail-row strips (1-4 rows: the last 12-row strip and the
+// remainder as two), whose kernel costs two thirds of the 12-row one: a 256-row
+// product was 12 x 21 rows and a 4-row strip at the price of a full one (5% of it).
+// A remainder of 9-11 rows stays one partial 12-row strip.
+struct StripPlan {
+  int twelves = 0, tail = 0, tail_height = kMrTail;
+  explicit StripPlan(Eigen::Index m) {
+    twelves = int(m / kMr);
+    const int rest = int(m % kMr);
+    if (rest > kMrTail) {
+      tail = 1;
+      tail_height = kMr;
+    } else if (rest > kMr - kMrTail || (rest > 0 && twelves == 0)) {
+      tail = 1;
+    } else if (rest > 0) {
+      --twelves;
+      tail = 2;
+    }
+  }
+  int count() const { return twelves + tail; }
+  Eigen::Index row(int s) const {
+    return s < twelves ? Eigen::Index(s) * kMr : Eigen::Index(twelves) * kMr + Eigen::Index(s - twelves) * tail_height;
+  }
+  int height(int s) const { return s < twelves ? kMr : tail_height; }
+};
 
 // bp[k * kNr + j] = op(B)(depth + k, col + j), columns past `cols` zero.
 void pack_b(MatrixView<const float> b, Op op, Eigen::Index col, int cols, Eigen::Index depth, int kc, float* bp) {
@@ -168,26 +198,26 @@ inline void emit_row(float* p, __m512 v0, __m512 v1, __mmask16 m0, __mmask16 m1,
   }
 }
 
-// C tile (rows x cols of a kMr x kNr tile at c) = or += the product of a strip of A
-// (packed: entry (r, k) at ap[k * kMr + r]; direct_a: A's own rows, at ap[r * lda + k])
+// C tile (rows x cols of an mr x kNr tile at c) = or += the product of a strip of A
+// (packed: entry (r, k) at ap[k * mr + r]; direct_a: A's own rows, at ap[r * lda + k])
 // and a panel of B (row k at bp + k * ldb: kNr when packed);
 // with Start::kBias, bias points at the tile's first entry of the bias row (stride 0)
 // or of the bias matrix (stride: its row distance).
-template <Start start, Epilogue epilogue, bool direct_a>
+template <Start start, Epilogue epilogue, bool direct_a, int mr>
 inline void micro_kernel(int kc, const float* __restrict ap, Eigen::Index lda, const float* __restrict bp,
                          Eigen::Index ldb, float* c,
                          Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride,
                          StripDot* dot, Eigen::Index col) {
-  __m512 acc[kMr][2];
+  __m512 acc[mr][2];
 #pragma GCC unroll 12
-  for (int r = 0; r < kMr; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
+  for (int r = 0; r < mr; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
 #pragma GCC unroll 4
   for (int k = 0; k < kc; ++k) {
     const __m512 b0 = _mm512_loadu_ps(bp + k * ldb);
     const __m512 b1 = _mm512_loadu_ps(bp + k * ldb + 16);
 #pragma GCC unroll 12
-    for (int r = 0; r < kMr; ++r) {
-      const __m512 a = _mm512_set1_ps(direct_a ? ap[r * lda + k] : ap[k * kMr + r]);
+    for (int r = 0; r < mr; ++r) {
+      const __m512 a = _mm512_set1_ps(direct_a ? ap[r * lda + k] : ap[k * mr + r]);
       acc[r][0] = _mm512_fmadd_ps(a, b0, acc[r][0]);
       acc[r][1] = _mm512_fmadd_ps(a, b1, acc[r][1]);
     }
@@ -201,9 +231,9 @@ inline void micro_kernel(int kc, const float* __restrict ap, Eigen::Index lda, c
   }
   // A whole tile is stored without masks: masked stores cost 2-3% of a product
   // even with every lane set.
-  if (rows == kMr && cols == kNr) {
+  if (rows == mr && cols == kNr) {
 #pragma GCC unroll 12
-    for (int r = 0; r < kMr; ++r) {
+    for (int r = 0; r < mr; ++r) {
       float* p = c + r * ldc;
       if constexpr (start == Start::kAdd) {
         base0 = _mm512_loadu_ps(p);
@@ -220,7 +250,7 @@ inline void micro_kernel(int kc, const float* __restrict ap, Eigen::Index lda, c
     return;
   }
 #pragma GCC unroll 12
-  for (int r = 0; r < kMr; ++r) {
+  for (int r = 0; r < mr; ++r) {
     if (r >= rows) break;
     float* p = c + r * ldc;
     if constexpr (start == Start::kAdd) {
@@ -249,27 +279,31 @@ inline std::pair<int, int> share(int count, int part, int parts) {
   return {std::min(count, part * chunk), std::min(count, (part + 1) * chunk)};
 }
 
-// One micro-kernel call with the start, the epilogue and the strip's layout as
-// compile-time choices (lda: the row distance of a direct strip).
-inline void run_tile(Start start, Epilogue epilogue, const float* ap, Eigen::Index lda, int kc, const float* bp,
-                     Eigen::Index ldb, float* c, Eigen::Index ldc, int rows, int cols, const float* bias,
-                     Eigen::Index bias_stride, StripDot* dot, Eigen::Index col) {
-  auto call = [&]<Start s, Epilogue e, bool direct>() {
-    micro_kernel<s, e, direct>(kc, ap, lda, bp, ldb, c, ldc, rows, cols, bias, bias_stride, dot, col);
+// One micro-kernel call with the start, the epilogue, the strip's layout and its
+// height as compile-time choices (lda: the row distance of a direct strip).
+inline void run_tile(Start start, Epilogue epilogue, int height, const float* ap, Eigen::Index lda, int kc,
+                     const float* bp, Eigen::Index ldb, float* c, Eigen::Index ldc, int rows, int cols,
+                     const float* bias, Eigen::Index bias_stride, StripDot* dot, Eigen::Index col) {
+  auto call = [&]<Start s, Epilogue e, bool direct, int mr>() {
+    micro_kernel<s, e, direct, mr>(kc, ap, lda, bp, ldb, c, ldc, rows, cols, bias, bias_stride, dot, col);
   };
-  auto with_start = [&]<Epilogue e, bool direct>() {
+  auto with_start = [&]<Epilogue e, bool direct, int mr>() {
     switch (start) {
-      case Start::kStore: return call.template operator()<Start::kStore, e, direct>();
-      case Start::kAdd: return call.template operator()<Start::kAdd, e, direct>();
-      case Start::kBias: return call.template operator()<Start::kBias, e, direct>();
+      case Start::kStore: return call.template operator()<Start::kStore, e, direct, mr>();
+      case Start::kAdd: return call.template operator()<Start::kAdd, e, direct, mr>();
+      case Start::kBias: return call.template operator()<Start::kBias, e, direct, mr>();
     }
   };
-  auto with_epilogue = [&]<bool direct>() {
-    if (epilogue == Epilogue::kElu) return with_start.template operator()<Epilogue::kElu, direct>();
-    return with_start.template operator()<Epilogue::kNone, direct>();
+  auto with_epilogue = [&]<bool direct, int mr>() {
+    if (epilogue == Epilogue::kElu) return with_start.template operator()<Epilogue::kElu, direct, mr>();
+    return with_start.template operator()<Epilogue::kNone, direct, mr>();
   };
-  if (lda != 0) return with_epilogue.template operator()<true>();
-  with_epilogue.template operator()<false>();
+  auto with_layout = [&]<int mr>() {
+    if (lda != 0) return with_epilogue.template operator()<true, mr>();
+    return with_epilogue.template operator()<false, mr>();
+  };
+  if (height == kMrTail) return with_layout.template operator()<kMrTail>();
+  with_layout.template operator()<kMr>();
 }
 
 void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
@@ -278,7 +312,8 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
   const Eigen::Index m = c.rows, n = c.cols;
   const Eigen::Index depth_total = op_a == Op::kNone ? a.cols : a.rows;
   const int panels = int((n + kNr - 1) / kNr);
-  const int strips = int((m + kMr - 1) / kMr);
+  const StripPlan plan(m);
+  const int strips = plan.count();
   // An untransposed B whose columns fill whole panels is read in place, row k of a
   // panel at b + k * stride: the kernel streams it from cache all the same, and
   // packing it was 2.5% of a learner step, stores into a buffer that the step's
@@ -314,15 +349,17 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
       StripDot strip_dot;
       const auto [begin, end] = share(strips, part, parts);
       for (int s = begin; s < end; ++s) {
-        const Eigen::Index row = Eigen::Index(s) * kMr;
-        const int rows = int(std::min<Eigen::Index>(kMr, m - row));
+        const Eigen::Index row = plan.row(s);
+        const int height = plan.height(s);
+        const int rows = int(std::min<Eigen::Index>(height, m - row));
         // A whole strip of an untransposed A is read in place, its twelve rows
         // streamed by the kernel's broadcasts (3% faster than packing it, which was
         // 9 us of a 512 x 256 x 256 product), unless its rows are a multiple of
         // 4 KiB apart: then all twelve fall in the same L1 sets and evict each other.
-        const bool direct_a = op_a == Op::kNone && rows == kMr && a.stride % kSetPeriod != 0;
+        const bool direct_a = op_a == Op::kNone && rows == height && a.stride % kSetPeriod != 0;
         const float* strip = direct_a ? a.data + row * a.stride + depth : ap;
-        if (!direct_a) pack_a(a, op_a, row, rows, depth, kc, ap);
+        if (!direct_a && height == kMr) pack_a<kMr>(a, op_a, row, rows, depth, kc, ap);
+        if (!direct_a && height == kMrTail) pack_a<kMrTail>(a, op_a, row, rows, depth, kc, ap);
         StripDot* dot = nullptr;
         if (row_dot != nullptr && depth + kc == depth_total) {  // the dot reads finished entries only
           dot = &strip_dot;
@@ -336,7 +373,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
           const Eigen::Index col = Eigen::Index(p) * kNr;
           const float* panel = direct_b ? b.data + depth * b.stride + col : bp + std::size_t(p) * kKc * kNr;
           const int cols = int(std::min<Eigen::Index>(kNr, n - col));
-          run_tile(start, last, strip, direct_a ? a.stride : 0, kc, panel, direct_b ? b.stride : kNr,
+          run_tile(start, last, height, strip, direct_a ? a.stride : 0, kc, panel, direct_b ? b.stride : kNr,
                    c.data + row * c.stride + col, c.stride, rows, cols,
                    bias != nullptr ? bias + row * bias_stride + col : nullptr, bias_stride, dot, col);
         }

@@ -26,9 +26,9 @@ struct TanhOp {
   }
 };
 struct EluOp {
-  // max(x, 0) + exp(min(x, 0)) - 1 (elu.hpp, the same values as linear_elu's fused
-  // epilogue), derivative exp(min(x, 0)): branch-free, so it vectorises (select() and
-  // expm1() both fall back to scalar code, ~30x slower).
+  // x for x > 0, exp(x) - 1 otherwise (elu.hpp, the same values as linear_elu's fused
+  // epilogue); derivative exp(min(x, 0)), branch-free so that it vectorises (select()
+  // and expm1() both fall back to scalar code, ~30x slower).
   template <class X> static auto f(const X& x) { return x.unaryExpr(detail::EluFunctor<Scalar<X>>{}); }
   template <class X, class Y, class G> static auto df(const X& x, const Y&, const G& g) {
     return g * x.min(Scalar<X>(0)).exp();

@@ -32,7 +32,7 @@ MatrixView<T> view(MatrixT<T>& m) {
 enum class Op { kNone, kTranspose };
 
 // What the product's store applies to every finished entry of c.
-enum class Epilogue { kNone, kElu };  // kElu: max(v, 0) + exp(min(v, 0)) - 1
+enum class Epilogue { kNone, kElu };  // kElu: v for v > 0, exp(v) - 1 otherwise
 
 // A one-column output layer reduced from the finished entries of c as they are
 // stored (the scalar head on a torso's last layer, fused with it): out[i] = bias[h] +
