@@ -156,7 +156,9 @@ TEST_CASE("template optimizer: behaviour cloning moves the mean to the replayed 
   const Settings ps = defaults(kTemplatePolicySettings, "policy");
   TemplatePolicy policy(ps, env, 1), target(ps, env, 2);
   OptimizerContext context{&env, &policy, &target, nullptr, 1};
-  TemplateOptimizer opt(defaults(kTemplateOptimizerSettings, "optimizer", {"learning_rate=0.05"}), context);
+  // At a learning rate of 0.01 the mean (0.47 from the action at the start) is within
+  // 0.013 of it from step 75 to 300; at 0.05 Adam's steps kept it jittering by up to 0.07.
+  TemplateOptimizer opt(defaults(kTemplateOptimizerSettings, "optimizer", {"learning_rate=0.01"}), context);
   const SegmentBatch batch = bc_batch(env, 4, 0.5f);
   const double first_loss = opt.step(batch)[1].second;
   double loss = first_loss;
@@ -172,7 +174,7 @@ TEST_CASE("template optimizer: behaviour cloning moves the mean to the replayed 
 
   std::stringstream state;
   opt.save(state);
-  TemplateOptimizer resumed(defaults(kTemplateOptimizerSettings, "optimizer", {"learning_rate=0.05"}), context);
+  TemplateOptimizer resumed(defaults(kTemplateOptimizerSettings, "optimizer", {"learning_rate=0.01"}), context);
   resumed.load(state);
   std::stringstream empty;
   CHECK_THROWS_AS(resumed.load(empty), SerializationError);
