@@ -1,9 +1,11 @@
 // The tape's matrix product (see ho2/ad/gemm.hpp). The single-precision kernel follows
 // the Goto/BLIS layout: op(B) is read in 32-column panels (in place when it is an
 // untransposed matrix of whole panels, otherwise packed once per depth block into a
-// buffer shared by all threads), each 12-row strip of op(A) is packed into a thread's own
-// buffer (kept in L1), and the micro-kernel holds a 12 x 32 tile of C in 24 zmm
-// registers, so every k costs two vector loads and twelve broadcasts for 24 FMAs.
+// buffer shared by all threads), each 12-row strip of op(A) is read in place (a whole
+// strip of an untransposed A) or packed into a thread's own buffer (kept in L1), and
+// the micro-kernel holds a 12 x 32 tile of C in 24 zmm registers, so every k costs two
+// vector loads and twelve broadcasts for 24 FMAs (8-row strips and tiles take what
+// is left below the 12-row strips).
 #include "ho2/ad/gemm.hpp"
 
 #include "elu.hpp"
@@ -205,9 +207,8 @@ inline void emit_row(float* p, __m512 v0, __m512 v1, __mmask16 m0, __mmask16 m1,
 // or of the bias matrix (stride: its row distance).
 template <Start start, Epilogue epilogue, bool direct_a, int mr>
 inline void micro_kernel(int kc, const float* __restrict ap, Eigen::Index lda, const float* __restrict bp,
-                         Eigen::Index ldb, float* c,
-                         Eigen::Index ldc, int rows, int cols, const float* bias, Eigen::Index bias_stride,
-                         StripDot* dot, Eigen::Index col) {
+                         Eigen::Index ldb, float* c, Eigen::Index ldc, int rows, int cols, const float* bias,
+                         Eigen::Index bias_stride, StripDot* dot, Eigen::Index col) {
   __m512 acc[mr][2];
 #pragma GCC unroll 12
   for (int r = 0; r < mr; ++r) acc[r][0] = acc[r][1] = _mm512_setzero_ps();
