@@ -7,8 +7,8 @@
 # per thread count the median, minimum and maximum ratio.
 #
 # Both runs of a pair are pinned to the same CPUs (taskset; pair p at T threads takes
-# T consecutive CPUs from ((p - 1) * T) mod nproc on, so that the pairs go round all
-# of them): a virtual machine's CPUs run at different speeds from minute to minute,
+# T consecutive CPUs of the script's affinity list from ((p - 1) * T) on, wrapping, so
+# that the pairs go round all of them): a virtual machine's CPUs run at different speeds from minute to minute,
 # as their host's other work comes and goes, and a pair split across two of them
 # measured that difference (up to 15%) rather than the two implementations.
 #
@@ -30,11 +30,12 @@ torch_script="$root/framework/bench/pytorch_mpo_flat.py"
   { echo "compare_pytorch: needs python3-torch (apt-get install python3-torch libopenblas0-pthread)" >&2; exit 1; }
 export GLIBC_TUNABLES="glibc.malloc.trim_threshold=536870912:glibc.malloc.mmap_threshold=33554432"
 
-cpus=$(nproc)
+# The CPUs this script may run on (its affinity, which a container may narrow).
+read -r -a cpus < <(/usr/bin/python3 -c 'import os; print(*sorted(os.sched_getaffinity(0)))')
 # cpu_list T P: the CPUs of pair P at T threads, comma-separated.
 cpu_list() {
   local list="" i
-  for ((i = 0; i < $1; ++i)); do list+="${list:+,}$(((($2 - 1) * $1 + i) % cpus))"; done
+  for ((i = 0; i < $1; ++i)); do list+="${list:+,}${cpus[((($2 - 1) * $1 + i) % ${#cpus[@]})]}"; done
   echo "$list"
 }
 ho2_rate() { taskset -c "$2" "$bench" "mpo_flat_t$1" | awk -v k="mpo_flat_steps_per_s_t$1" '$1 == k { print $2 }'; }
