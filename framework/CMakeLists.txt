@@ -13,7 +13,9 @@ target_include_directories(ho2_framework PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(ho2_framework PUBLIC cxx_std_20)
 # Boost 1.74 ships Boost.DLL header-only; std::filesystem replaces Boost.Filesystem.
-target_compile_definitions(ho2_framework PUBLIC BOOST_DLL_USE_STD_FS)
+# EIGEN_DONT_PARALLELIZE: Eigen's own threading would split products by the thread
+# count and so change the order entries are summed in; the framework threads them.
+target_compile_definitions(ho2_framework PUBLIC BOOST_DLL_USE_STD_FS EIGEN_DONT_PARALLELIZE)
 target_link_libraries(ho2_framework
   PUBLIC Eigen3::Eigen Boost::headers OpenMP::OpenMP_CXX Threads::Threads ${CMAKE_DL_LIBS}
   PRIVATE tomlplusplus::tomlplusplus)

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# The option-analysis pipeline of seed A.1 / Table 2 / Figure 10: trains HO2 on
+# The option-analysis pipeline of the HO2 paper's appendix A.1 / Table 2 / Figure 10: trains HO2 on
 # MuJoCo goto_targets for every scenario (bodies x information asymmetry x limited
 # switches, SEEDS seeds each), then `ho2 analyze --compare` writes the Table 2
 # comparison and the Figure 10 rows. The budget is a setting:
 #   ENV_STEPS=150000 SEEDS=3 EPISODES=100 BODIES="ball ant" examples/option_analysis/run.sh
 # ENV_STEPS  environment steps per run (default 150000)
-# SEEDS      seeds per scenario (default 3; the seed used 5)
-# EPISODES   evaluation episodes per task the analysis records (default 100, seed A.1)
+# SEEDS      seeds per scenario (default 3; the paper used 5)
+# EPISODES   evaluation episodes per task the analysis records (default 100, as in paper A.1)
 # BODIES     bodies to train (default "ball ant"; "quad" needs configs of its own)
 # OUT        the folder of the runs (default runs/option-analysis-<timestamp>)
 # HO2        the ho2 program (default: ./ho2.sh build, then build/bin/ho2)
@@ -25,7 +25,7 @@ if [ -z "${HO2:-}" ]; then
 fi
 
 # Information asymmetry is a property of the config (the policy's *_groups lists);
-# limited switches swap the inference engine (seed B.1 defaults: 2 per 8 steps).
+# limited switches swap the inference engine (paper B.1 defaults: 2 per 8 steps).
 config_for() {
   case "$1-$2" in
     ball-ia) echo configs/quickstart.toml ;;

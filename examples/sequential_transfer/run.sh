@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sequential transfer (seed B.3): pre-train HO2 on all but the final task, then train
+# Sequential transfer (HO2 paper, appendix B.3): pre-train HO2 on all but the final task, then train
 # a new high-level controller on the final task over the pre-trained options, with
 # the options fine-tuned and frozen, next to a from-scratch baseline with the same
 # final-task budget; prints a table of the final-task results.

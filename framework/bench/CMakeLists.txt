@@ -14,7 +14,7 @@ include(${PROJECT_SOURCE_DIR}/simulators/bullet/bullet_scene.cmake)
 target_link_libraries(bench_simulators PRIVATE ho2_bullet_scene)
 add_dependencies(bench_simulators bullet)
 
-# Learner steps/s of MPO, RHPO and HO2 at the seed's gym sizes; compiles the
+# Learner steps/s of MPO, RHPO and HO2 at the HO2 paper's gym sizes (Table 3); compiles the
 # policy, forward-inference and mpo sources in (no plugin loading in the loop).
 set(bench_learner_sources
   ${PROJECT_SOURCE_DIR}/policies/gaussian/gaussian_policy.cpp

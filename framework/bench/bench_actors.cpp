@@ -83,7 +83,7 @@ std::vector<Task> tasks() {
       out.push_back({std::string(plugin) + "_goto_targets_" + body,
                      {std::string("simulator.plugin=") + plugin, "simulator.task=goto_targets",
                       std::string("simulator.body=") + body,
-                      // the seed's 0.05 s control step, not the quickstart's 0.2 s: the
+                      // the HO2 paper's 0.05 s control step (20 Hz), not the quickstart's 0.2 s: the
                       // cheaper the physics step, the harder the 70% target
                       "simulator.substeps=5"}});
   for (const char* task : {"hopper", "walker2d", "halfcheetah", "ant"}) {

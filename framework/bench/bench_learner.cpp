@@ -1,5 +1,5 @@
 // Learner throughput of MPO, RHPO and HO2: one MpoOptimizer step on replayed
-// segments at the seed's gym sizes (Table 3: batch 256, sequence length 8, 20
+// segments at the HO2 paper's gym sizes (Table 3: batch 256, sequence length 8, 20
 // action samples, 256-256 policy and critic, 4 options; hopper: observation 11,
 // action 3), and on single transitions (T = 1, the flat MPO setting), at 1 and 2
 // kernel threads. Prints `key value` lines:

@@ -14,7 +14,7 @@
 #
 # PyTorch runs with one OpenBLAS thread (its intra-op threads set by the script) and
 # with the glibc malloc thresholds libho2 sets for itself (framework/src/allocator.cpp;
-# PyTorch's defaults are slower and bimodal, README "Benchmarks").
+# PyTorch's defaults are slower and bimodal, docs/benchmarks.md).
 #
 # usage: framework/bench/compare_pytorch.sh [BUILD_DIR] [PAIRS] [THREAD_COUNTS]
 #        defaults: build 10 "1 2"

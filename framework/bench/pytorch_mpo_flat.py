@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The reference side of bench_learner's flat MPO figure: one MPO learner step in
-PyTorch at the shapes bench_learner uses for `mpo_flat` (seed Table 3 sizes: batch
+PyTorch at the shapes bench_learner uses for `mpo_flat` (HO2 paper, Table 3 sizes: batch
 256 single transitions, 20 action samples, 256-256 policy and critic with layer
 norm + tanh on the first layer and elu after it, observation 11, action 3), doing
 the work of optimizers/mpo's step:
@@ -9,7 +9,7 @@ the work of optimizers/mpo's step:
                 target critic on all 2B*N samples
   critic        TD(0) target r + gamma * mean_j Q_target(s_t+1, a_j); 1/2 squared
                 error of the online critic; gradient clip 40; Adam
-  E-step        temperature dual g(eta) (seed Eq. 15) on the samples of s_t,
+  E-step        temperature dual g(eta) (paper, Eq. 15) on the samples of s_t,
                 weights softmax_j(Q / eta), detached
   M-step        decoupled Gaussian likelihood (online mean with target stddev and
                 target mean with online stddev), decoupled KL trust regions with

@@ -1,4 +1,4 @@
-// `ho2 analyze`: the option analysis of trained runs (seed A.1, Table 2, Figure 10).
+// `ho2 analyze`: the option analysis of trained runs (HO2 paper, appendix A.1, Table 2, Figure 10).
 // The work lives in framework/src/analysis; this file maps arguments onto it.
 #include <iostream>
 
@@ -18,7 +18,7 @@ void add_analyze_command(CLI::App& app, Action& action) {
   };
   auto opts = std::make_shared<Options>();
   AnalysisSettings& s = opts->settings;
-  CLI::App* cmd = app.add_subcommand("analyze", "Option analysis of trained runs (seed Table 2, Figure 10)");
+  CLI::App* cmd = app.add_subcommand("analyze", "Option analysis of trained runs (HO2 paper, Table 2, Figure 10)");
   cmd->add_option("runs", opts->runs, "run folder(s) (newest checkpoint) or checkpoint file(s)")->required();
   cmd->add_option("--episodes", opts->episodes, "evaluation episodes per task")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_flag("--compare", opts->compare,

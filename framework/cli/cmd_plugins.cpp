@@ -30,8 +30,10 @@ void add_plugins_command(CLI::App& app, Action& action) {
   auto opts = std::make_shared<PathOptions>();
   CLI::App* cmd = app.add_subcommand("plugins", "List every plugin found: kind, name, version, file, description");
   cmd->add_option("--path", opts->paths, "extra plugin folder or file, searched first (repeatable)");
-  cmd->callback([&action, opts] {
-    action = [opts] {
+  auto verbose = std::make_shared<bool>(false);
+  cmd->add_flag("-v,--verbose", *verbose, "also show the build fingerprint every library must match");
+  cmd->callback([&action, opts, verbose] {
+    action = [opts, verbose] {
       PluginRegistry registry(opts->search());
       std::cout << "search path:\n";
       for (const auto& p : opts->search()) std::cout << "  " << p.string() << "\n";
@@ -42,6 +44,9 @@ void add_plugins_command(CLI::App& app, Action& action) {
                   << p->version << ' ' << p->description << "\n"
                   << std::setw(42) << "" << p->file.string() << "\n";
       std::cout << registry.plugins().size() << " plugins\n";
+      // A library loads only when its fingerprint equals the framework's.
+      if (*verbose) std::cout << "\nbuild fingerprint of libho2.so and every library above:\n  "
+                              << describe(framework_fingerprint()) << "\n";
       return kOk;
     };
   });

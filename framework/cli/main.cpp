@@ -1,8 +1,10 @@
 // `ho2`: the command-line front end of the framework.
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
+#include "ho2/ad/gemm.hpp"
 #include "ho2/errors.hpp"
 #include "ho2/version.hpp"
 
@@ -11,7 +13,9 @@ int main(int argc, char** argv) {
   // threads must sleep rather than spin, or they starve the actors.
   setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
   CLI::App app{"ho2 " HO2_VERSION_STRING ": hierarchical off-policy option learning (HO2, RHPO, MPO)"};
-  app.set_version_flag("--version", HO2_VERSION_STRING);
+  app.set_version_flag("--version", [] {
+    return std::string("ho2 ") + HO2_VERSION_STRING + "\nkernels: " + ho2::detail::gemm_kernels();
+  });
   app.require_subcommand(1);
   ho2::Action action;
   ho2::add_train_command(app, action);
@@ -20,6 +24,7 @@ int main(int argc, char** argv) {
   ho2::add_plugins_command(app, action);
   ho2::add_describe_command(app, action);
   ho2::add_analyze_command(app, action);
+  ho2::add_plot_command(app, action);
   ho2::add_conformance_command(app, action);
   try {
     app.parse(argc, argv);

@@ -1,9 +1,11 @@
 # ho2_add_plugin(<name> SOURCES <files>... [LIBS <targets>...]
 #                [CONFORMANCE <case>...] [NO_CONFORMANCE])
 #
-# Builds the plugin <name> (the name its descriptor registers, and its folder's
-# name) as a shared module `libho2_<name>.so` with hidden visibility, linked to the
-# framework only. In the project's own build it lands in build/plugins/ and each
+# Builds the plugin library <name> as a shared module `libho2_<name>.so` (discovery
+# loads files named libho2_*.so) with hidden visibility, linked to the framework
+# only. The plugins it holds are named by its HO2_REGISTER_* calls, not by <name>:
+# one library may register several (plugins/template: template_simulator, ...).
+# In the project's own build it lands in build/plugins/ and each
 # CONFORMANCE case ("key=value,key=value" setting overrides, or none for the
 # defaults) becomes a ctest `conformance.<name>[.<case>]` running `ho2 conformance`
 # (which runs the suite of every plugin the library registers); it installs (component

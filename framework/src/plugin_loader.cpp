@@ -9,10 +9,11 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <vector>  // before boost/dll (notes: library_info needs it)
+#include <vector>  // before boost/dll: boost/dll/library_info.hpp needs it
 
 #include <boost/dll/shared_library.hpp>
 
+#include "ho2/build_fingerprint.hpp"
 #include "ho2/errors.hpp"
 #include "ho2/inference_engine.hpp"
 #include "ho2/optimizer.hpp"
@@ -88,7 +89,77 @@ fs::path framework_library_dir() {
   return fs::weakly_canonical(fs::path(info.dli_fname), ec).parent_path();
 }
 
+// libho2.so's own fingerprint, from the macros this file is compiled with.
+constexpr BuildFingerprint kFrameworkFingerprint = HO2_BUILD_FINGERPRINT;
+
+std::string show_number(std::uint32_t v) { return v == kNotApplicable ? "n/a" : std::to_string(v); }
+std::string show_bool(std::uint32_t v) { return v ? "true" : "false"; }
+
+// The fingerprint's fields in the order they are compared and reported.
+struct FingerprintField {
+  const char* name;
+  std::uint32_t (*get)(const BuildFingerprint&);
+  std::string (*show)(std::uint32_t);
+};
+#define HO2_FIELD(name, member, show) \
+  FingerprintField { name, [](const BuildFingerprint& f) { return static_cast<std::uint32_t>(f.member); }, show }
+constexpr FingerprintField kFingerprintFields[] = {
+    HO2_FIELD("compiler", compiler_family,
+              [](std::uint32_t v) -> std::string {
+                switch (static_cast<CompilerFamily>(v)) {
+                  case CompilerFamily::Gcc: return "gcc";
+                  case CompilerFamily::Clang: return "clang";
+                  default: return "other (" + std::to_string(v) + ")";
+                }
+              }),
+    HO2_FIELD("compiler major version", compiler_major, show_number),
+    HO2_FIELD("C++ standard library", std_library,
+              [](std::uint32_t v) -> std::string {
+                switch (static_cast<StdLibrary>(v)) {
+                  case StdLibrary::Libstdcxx: return "libstdc++";
+                  case StdLibrary::Libcxx: return "libc++";
+                  default: return "other (" + std::to_string(v) + ")";
+                }
+              }),
+    HO2_FIELD("_GLIBCXX_USE_CXX11_ABI", glibcxx_use_cxx11_abi, show_number),
+    HO2_FIELD("Eigen version", eigen_version,
+              [](std::uint32_t v) {
+                return std::to_string(v / 10000) + "." + std::to_string(v / 100 % 100) + "." + std::to_string(v % 100);
+              }),
+    HO2_FIELD("EIGEN_MAX_ALIGN_BYTES", eigen_max_align_bytes, show_number),
+    HO2_FIELD("EIGEN_MAX_STATIC_ALIGN_BYTES", eigen_max_static_align_bytes, show_number),
+    HO2_FIELD("EIGEN_MALLOC_ALREADY_ALIGNED", eigen_malloc_already_aligned, show_number),
+    HO2_FIELD("sizeof(Eigen::Index)", eigen_index_size, show_number),
+    HO2_FIELD("EIGEN_DEFAULT_TO_ROW_MAJOR", eigen_default_to_row_major,
+              [](std::uint32_t v) -> std::string { return v ? "defined" : "undefined"; }),
+    HO2_FIELD("sizeof(ho2::Matrix::Scalar)", scalar_size, show_number),
+    HO2_FIELD("ho2::Matrix::Scalar is float", scalar_is_float, show_bool),
+    HO2_FIELD("sizeof(std::string)", sizeof_string, show_number),
+    HO2_FIELD("sizeof(std::vector<int>)", sizeof_vector, show_number),
+};
+#undef HO2_FIELD
+static_assert(sizeof kFingerprintFields / sizeof(FingerprintField) * sizeof(std::uint32_t) == sizeof(BuildFingerprint),
+              "every BuildFingerprint field is compared");
+
 }  // namespace
+
+const BuildFingerprint& framework_fingerprint() { return kFrameworkFingerprint; }
+
+std::vector<std::string> fingerprint_mismatches(const BuildFingerprint& plugin, const BuildFingerprint& framework) {
+  std::vector<std::string> out;
+  for (const FingerprintField& f : kFingerprintFields)
+    if (f.get(plugin) != f.get(framework))
+      out.push_back(std::string(f.name) + " = " + f.show(f.get(plugin)) + ", this framework with " +
+                    f.show(f.get(framework)));
+  return out;
+}
+
+std::string describe(const BuildFingerprint& fingerprint) {
+  std::string out;
+  for (const FingerprintField& f : kFingerprintFields)
+    out += (out.empty() ? "" : ", ") + std::string(f.name) + " = " + f.show(f.get(fingerprint));
+  return out;
+}
 
 PluginLibrary::PluginLibrary(fs::path file) : file_(std::move(file)), impl_(std::make_shared<Impl>()) {}
 
@@ -119,7 +190,16 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const fs::path& path) {
                                          std::to_string(manifest.abi_version) + " (framework " +
                                          str(manifest.framework_version) + "); this framework (" + HO2_VERSION_STRING +
                                          ") has ABI " + std::to_string(kAbiVersion) + ": rebuild the plugin");
+  // Same ABI version, so the manifest has the fingerprint.
+  if (const auto diff = fingerprint_mismatches(manifest.build, kFrameworkFingerprint); !diff.empty()) {
+    std::string fields;
+    for (const auto& d : diff) fields += (fields.empty() ? "" : "; ") + d;
+    throw AbiMismatch(file.string(), "plugin '" + file.string() + "' was built with " + fields +
+                                         ": rebuild the plugin with the framework's compile flags "
+                                         "(find_package(ho2) and ho2_add_plugin apply them)");
+  }
   lib->framework_version_ = str(manifest.framework_version);
+  lib->fingerprint_ = manifest.build;
   for (std::uint32_t i = 0; i < manifest.num_plugins; ++i) {
     const PluginDescriptor& d = manifest.plugins[i];
     PluginInfo info;

@@ -1,5 +1,5 @@
 #pragma once
-// Regression targets of the critic from replayed segments (notes: "Critic").
+// Regression targets of the critic from replayed segments (docs/algorithm.md, "Critic").
 //
 // Segments are time-major (row t * B + b). `value` has T + 1 steps: value[t * B + b]
 // is E_{o ~ alpha_t, a ~ pi_L(.|s_t, o)} Q_target(s_t, a, o), the expectation under

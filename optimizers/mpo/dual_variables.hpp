@@ -1,10 +1,10 @@
 #pragma once
-// The positive dual variables of MPO: the E-step temperature eta (one per task, seed
-// Eq. 15), the temperature of the optional action-penalty objective, and the Lagrange
+// The positive dual variables of MPO: the E-step temperature eta (one per task, HO2
+// paper, Eq. 15), the temperature of the optional action-penalty objective, and the Lagrange
 // multipliers of the trust regions of Eq. 16 (mean, covariance, controller,
 // termination). Each is stored as a free log-parameter p with value
 // softplus(p) + 1e-8 and p floored at -18 after every update, the practice of the
-// public MPO implementations (notes: "MPO update").
+// public MPO implementations (docs/algorithm.md, "MPO update").
 #include <span>
 
 #include "ho2/ad/parameter_set.hpp"

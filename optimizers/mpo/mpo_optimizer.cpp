@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <istream>
+#include <iterator>
 #include <numbers>
 #include <ostream>
 #include <sstream>
@@ -21,26 +22,65 @@
 
 namespace ho2 {
 
-// The metrics of one step, in the fixed order the runtime writes as CSV columns.
-// Components a policy does not have (controller, terminations) stay 0.
+// The metrics of one step. kFields is the one list of their names, meanings and
+// order: metric_info() and list() are both read from it. Components a policy does
+// not have (controller, terminations) stay 0.
 struct MpoOptimizer::StepMetrics {
   double critic_loss = 0, policy_loss = 0, temperature = 0, temperature_loss = 0;
   double kl_mean = 0, kl_cov = 0, kl_controller = 0, kl_termination = 0;
   double dual_mean = 0, dual_cov = 0, dual_controller = 0, dual_termination = 0;
   double q_mean = 0, option_entropy = 0, termination_rate = 0, grad_norm_policy = 0, grad_norm_critic = 0;
 
-  Metrics list() const {
-    return {{"critic_loss", critic_loss},       {"policy_loss", policy_loss},
-            {"temperature", temperature},       {"temperature_loss", temperature_loss},
-            {"kl_mean", kl_mean},               {"kl_cov", kl_cov},
-            {"kl_controller", kl_controller},   {"kl_termination", kl_termination},
-            {"dual_mean", dual_mean},           {"dual_cov", dual_cov},
-            {"dual_controller", dual_controller}, {"dual_termination", dual_termination},
-            {"q_mean", q_mean},                 {"option_entropy", option_entropy},
-            {"termination_rate", termination_rate}, {"grad_norm_policy", grad_norm_policy},
-            {"grad_norm_critic", grad_norm_critic}};
-  }
+  struct Field {
+    const char* name;
+    const char* meaning;
+    double StepMetrics::*value;
+  };
+  static const Field kFields[];
+
+  Metrics list() const;
 };
+
+constinit const MpoOptimizer::StepMetrics::Field MpoOptimizer::StepMetrics::kFields[] = {
+    {"critic_loss", "critic regression loss: half the mean squared error to the target over valid rows",
+     &StepMetrics::critic_loss},
+    {"policy_loss", "M-step weighted negative log-likelihood (both decoupled halves)", &StepMetrics::policy_loss},
+    {"temperature", "E-step temperature eta, mean over tasks", &StepMetrics::temperature},
+    {"temperature_loss", "temperature dual g(eta), summed over tasks", &StepMetrics::temperature_loss},
+    {"kl_mean", "KL of the Gaussian means, target vs online, before the step's update", &StepMetrics::kl_mean},
+    {"kl_cov", "KL of the Gaussian stddevs, target vs online, before the step's update", &StepMetrics::kl_cov},
+    {"kl_controller", "KL of the option posterior alpha_t, before the step's update (0: flat)",
+     &StepMetrics::kl_controller},
+    {"kl_termination", "KL of the termination Bernoullis, before the step's update (0: no terminations)",
+     &StepMetrics::kl_termination},
+    {"dual_mean", "Lagrange multiplier of the mean trust region", &StepMetrics::dual_mean},
+    {"dual_cov", "Lagrange multiplier of the stddev trust region", &StepMetrics::dual_cov},
+    {"dual_controller", "Lagrange multiplier of the option posterior trust region (0: flat)",
+     &StepMetrics::dual_controller},
+    {"dual_termination", "Lagrange multiplier of the termination trust region (0: no terminations)",
+     &StepMetrics::dual_termination},
+    {"q_mean", "online Q at the replayed transitions, mean over valid rows", &StepMetrics::q_mean},
+    {"option_entropy", "mean entropy of the option posterior alpha_t (0: flat)", &StepMetrics::option_entropy},
+    {"termination_rate", "mean beta(s_t, o_{t-1}) of the executed option, t >= 1 (0: no terminations)",
+     &StepMetrics::termination_rate},
+    {"grad_norm_policy", "global gradient norm of the policy before clipping", &StepMetrics::grad_norm_policy},
+    {"grad_norm_critic", "global gradient norm of the critic before clipping", &StepMetrics::grad_norm_critic},
+};
+
+Metrics MpoOptimizer::StepMetrics::list() const {
+  Metrics m;
+  m.reserve(std::size(kFields));
+  for (const Field& f : kFields) m.emplace_back(f.name, this->*f.value);
+  return m;
+}
+
+std::vector<MetricInfo> MpoOptimizer::metric_info() const {
+  // Every member of StepMetrics has its row in kFields.
+  static_assert(std::size(StepMetrics::kFields) * sizeof(double) == sizeof(StepMetrics));
+  std::vector<MetricInfo> info;
+  for (const StepMetrics::Field& f : StepMetrics::kFields) info.push_back({f.name, f.meaning});
+  return info;
+}
 
 namespace {
 
@@ -148,8 +188,9 @@ void MpoOptimizer::prepare_rows(const SegmentBatch& batch) {
   mpo::replicate_tasks(batch, *context_.env, rows_);
   const int T = rows_.steps, B = rows_.batch, R = T * B;
   // Adam moves every weight by about the learning rate per step whatever the
-  // gradient's size, so a critic whose values are in the thousands (the seed's +60
-  // per step) needs many more steps than one in units of ~1: scale the rewards.
+  // gradient's size, so a critic whose values are in the thousands (goto_targets'
+  // +60 per step, HO2 paper, B.4) needs many more steps than one in units of ~1:
+  // scale the rewards.
   if (config_.reward_scale != 1.0)
     for (float& r : rows_.reward) r *= static_cast<float>(config_.reward_scale);
   double valid = 0;
@@ -224,7 +265,7 @@ void MpoOptimizer::evaluate_block(int j, Tape& tape) {
   sample_q_.col(j) = tape.value(q).col(0);
 }
 
-// E-step samples (seed C.1) and their target Q: o_j ~ alpha_t,
+// E-step samples (HO2 paper, C.1) and their target Q: o_j ~ alpha_t,
 // a_j ~ pi_L_target(. | s_t, o_j) for every state of the T + 1 steps, stored
 // sample-major (sample s = j * R1 + r), then Q_target of every sample; the
 // per-state mean is the bootstrap value E_pi Q_target.
@@ -318,9 +359,9 @@ void MpoOptimizer::update_critic(StepMetrics& metrics) {
   metrics.q_mean = critic_tape_.value(q).col(0).dot(row_weight_.col(0));
 }
 
-// E-step (seed C.1): one dual per task over that task's valid states, then the
+// E-step (paper, C.1): one dual per task over that task's valid states, then the
 // detached weights with the current temperatures (the dual step follows in
-// update_duals, in parallel with the policy step as in the seed's C.2 remark).
+// update_duals, in parallel with the policy step, as in the paper's C.2).
 void MpoOptimizer::temperature_and_weights(StepMetrics& metrics) {
   const int R = rows_.steps * rows_.batch;
   const int R1 = static_cast<int>(sample_q_.rows());
@@ -383,7 +424,7 @@ void MpoOptimizer::temperature_and_weights(StepMetrics& metrics) {
   }
 }
 
-// M-step (seed C.2, Eq. 16) with the multipliers held fixed.
+// M-step (paper, C.2, Eq. 16) with the multipliers held fixed.
 void MpoOptimizer::update_policy(StepMetrics& metrics) {
   const int T = rows_.steps, B = rows_.batch, R = T * B;
   const int R1 = R + B;

@@ -1,5 +1,5 @@
 #pragma once
-// MPO for flat, mixture (RHPO) and option (HO2) policies: seed C.1 (E-step), C.2
+// MPO for flat, mixture (RHPO) and option (HO2) policies: HO2 paper, C.1 (E-step), C.2
 // (M-step with the trust regions of Eq. 16) and the critic Q(s, a, o).
 //
 // One learner step on B replayed segments of T steps (replicated once per task):
@@ -36,12 +36,19 @@ namespace ho2 {
 class MpoOptimizer final : public Optimizer {
  public:
   MpoOptimizer(const Settings& settings, const OptimizerContext& context);
+  std::vector<MetricInfo> metric_info() const override;
   Metrics step(const SegmentBatch& batch) override;
   void save(std::ostream& out) const override;
   void load(std::istream& in) override;
 
+  // Read-only views of the last step's state, for tests (tests/test_mpo_reference.cpp).
+  const Matrix& sample_actions() const { return sample_action_; }         // N*R1 x A, sample j*R1 + r
+  const Matrix& sample_weights() const { return weights_; }               // R1 x N: the E-step's q_tj
+  const ParameterSet& critic_parameters() const { return critic_params_; }  // values, last step's grads
+  const ParameterSet& dual_parameters() const { return duals_; }          // log-parameters, last grads
+
  private:
-  struct StepMetrics;  // the fixed metric set of one step (defined in the .cpp)
+  struct StepMetrics;  // the metrics of one step and their declaration (defined in the .cpp)
 
   void prepare_rows(const SegmentBatch& batch);
   void run_target_policy();

@@ -1,7 +1,7 @@
 #pragma once
-// The settings of the `mpo` optimizer. Defaults are the OpenAI-gym values of seed
-// Table 3 (multi-task domains override them as in Table 4); the dual and trace
-// choices follow the public MPO implementations (notes: "MPO update").
+// The settings of the `mpo` optimizer. Defaults are the OpenAI-gym values of the
+// HO2 paper's Table 3 (multi-task domains override them as in Table 4); the dual and trace
+// choices follow the public MPO implementations (docs/algorithm.md, "MPO update").
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,7 +14,7 @@ namespace ho2::mpo {
 inline constexpr double kNoMax = 1e12;
 
 inline constexpr SettingSpec kMpoSettings[] = {
-    {"epsilon", SettingType::Float, "0.1", 1e-6, 100.0, "E-step KL bound epsilon of the temperature dual (seed Eq. 15)", nullptr},
+    {"epsilon", SettingType::Float, "0.1", 1e-6, 100.0, "E-step KL bound epsilon of the temperature dual (HO2 paper, Eq. 15)", nullptr},
     {"epsilon_mu", SettingType::Float, "5e-4", 1e-9, 100.0, "trust region of the Gaussian means, decoupled T_L (Eq. 16)", nullptr},
     {"epsilon_sigma", SettingType::Float, "5e-5", 1e-9, 100.0, "trust region of the Gaussian stddevs, decoupled T_L (Eq. 16)", nullptr},
     {"epsilon_alpha", SettingType::Float, "1e-4", 1e-9, 100.0, "trust region T_H of the categorical option posterior (Eq. 16)", nullptr},

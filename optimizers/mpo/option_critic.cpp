@@ -24,7 +24,7 @@ BasicVar<T> BasicOptionCritic<T>::action_inputs(BasicVar<T> action, std::span<co
   const auto rows = static_cast<std::size_t>(action.rows());
   if (option.size() != rows || task.size() != rows)
     throw std::invalid_argument("mpo critic: one option and one task per row needed");
-  // tanh bounds the action input whatever the policy sampled (seed Table 3).
+  // tanh bounds the action input whatever the policy sampled (HO2 paper, Table 3).
   return concat_cols({tanh(action), one_hot(*action.tape, option, num_options_)});
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The critic Q(s, a, o) of HO2 / RHPO / MPO (notes: "Critic"; seed Table 3 and 4):
+// The critic Q(s, a, o) of HO2 / RHPO / MPO (docs/algorithm.md, "Critic"; HO2 paper, Tables 3, 4):
 // input [observation, tanh(action), one-hot(option)], a torso whose first layer is
 // layer-normalised and squashed by tanh, elu elsewhere, then per-task heads (hidden
 // layers `head` followed by a scalar output), one head per task.

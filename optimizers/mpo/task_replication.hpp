@@ -1,5 +1,5 @@
 #pragma once
-// Multi-task learning from shared replay (seed B.2: every transition stores the
+// Multi-task learning from shared replay (HO2 paper, B.2: every transition stores the
 // rewards of all tasks): each replayed segment is learned once per task. The batch
 // is replicated M times, segment b of copy m becoming segment m * B + b; the copy's
 // rows carry task m, reward column m and, when the EnvSpec has an observation

@@ -1,5 +1,5 @@
 #pragma once
-// The E-step's non-parametric improvement (seed C.1): the temperature dual of
+// The E-step's non-parametric improvement (HO2 paper, C.1): the temperature dual of
 // Eq. 15 on sampled Q values and the weights q_tj = softmax_j(Q_tj / eta) it yields.
 //
 // With N samples per state drawn from the (target) policy, the expectation inside

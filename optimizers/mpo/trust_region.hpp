@@ -1,10 +1,10 @@
 #pragma once
-// Trust-region terms of the M-step (seed C.2, Eq. 16) from the framework's
+// Trust-region terms of the M-step (HO2 paper, C.2, Eq. 16) from the framework's
 // distributions: T_L split into a mean part and a covariance part (the decoupled
 // Gaussian KL), T_H on the categorical option posterior and T_T on the termination
 // Bernoullis. Every KL is KL(pi_target || pi_online), old policy first, the direction
 // of the MPO papers and of ho2/ad/distributions.hpp. Each function returns an R x 1
-// column of per-row KLs, averaged over the K options where the seed averages
+// column of per-row KLs, averaged over the K options where the paper averages
 // (1/M sum_j), so that padding rows can be masked by masked_mean().
 #include "ho2/ad/distributions.hpp"
 

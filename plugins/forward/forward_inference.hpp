@@ -1,7 +1,7 @@
 #pragma once
 // ForwardInference: the HO2 option posterior alpha_t(o) = p(o_t | h_t) over replayed
-// segments by the exact forward recursion (notes: "Inference"), optionally without
-// the action-likelihood factor (seed A.4).
+// segments by the exact forward recursion (docs/algorithm.md, "Inference"), optionally
+// without the action-likelihood factor (HO2 paper, appendix A.4).
 #include "ho2/inference_engine.hpp"
 #include "ho2/settings.hpp"
 

@@ -6,7 +6,7 @@ namespace {
 
 constexpr ho2::SettingSpec kForwardSettings[] = {
     {"action_conditioning", ho2::SettingType::Bool, "true", 0.0, 0.0,
-     "multiply in pi_L(a_{t-1} | s_{t-1}, o) of the replayed actions when propagating alpha (seed A.4 ablates it)",
+     "multiply in pi_L(a_{t-1} | s_{t-1}, o) of the replayed actions when propagating alpha (HO2 paper, A.4 ablates it)",
      nullptr},
 };
 

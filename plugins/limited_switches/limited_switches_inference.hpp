@@ -1,6 +1,6 @@
 #pragma once
 // LimitedSwitchesInference: the option posterior with at most `max_switches`
-// terminations per segment (seed Eq. 17, C.3; B.1 uses 2 per sequence of 8, B.3 4
+// terminations per segment (HO2 paper, Eq. 17, C.3; B.1 uses 2 per sequence of 8, B.3 4
 // per 16). The forward recursion runs over (option, switch count) and marginalises
 // the count; acting enforces the same limit over windows of `window` steps.
 #include "ho2/inference/option_sampling.hpp"

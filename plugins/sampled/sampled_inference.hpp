@@ -1,5 +1,5 @@
 #pragma once
-// SampledInference: the seed's A.6 ablation. Instead of the full posterior, one
+// SampledInference: the HO2 paper's A.6 ablation. Instead of the full posterior, one
 // concrete option per step propagates along the segment: the options the actor
 // executed ("executed", from the buffer) or a chain drawn while learning ("fresh",
 // o_0 ~ pi_C, o_t ~ pi_H(. | s_t, o_{t-1})). Step t then uses Eq. 2 given the sampled

@@ -1,6 +1,7 @@
 #include "template_optimizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,25 +11,23 @@
 #include "ho2/ad/grad_clip.hpp"
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parameter_set.hpp"
-#include "ho2/conformance.hpp"
 #include "ho2/policy_head.hpp"
 
 namespace ho2 {
 
 namespace {
 
-// The runtime and the conformance suite expect every name of kOptimizerMetricNames,
-// in that order; an optimizer reports 0 for the ones it has no quantity for.
-Metrics zero_metrics() {
-  Metrics m;
-  for (const char* name : kOptimizerMetricNames) m.emplace_back(name, 0.0);
-  return m;
-}
-
-void set_metric(Metrics& m, const char* name, double value) {
-  for (auto& [key, v] : m)
-    if (key == name) v = value;
-}
+// The metrics of every step, in this order: metric_info() and step() both read
+// this table, so a name is written once.
+struct MetricRow {
+  const char* name;
+  const char* meaning;
+};
+constexpr std::array<MetricRow, 3> kMetrics = {{
+    {"weighted_nll", "the loss: -sum_r w_r log pi(a_r, o_r | s_r) over the valid steps"},
+    {"weight_ess", "effective sample size 1 / sum_r w_r^2 of the step weights (1 .. valid steps)"},
+    {"grad_norm", "global gradient norm of the policy before clipping"},
+}};
 
 ParameterSet& policy_parameters(const OptimizerContext& context) {
   if (context.policy == nullptr || context.target_policy == nullptr)
@@ -92,28 +91,18 @@ Metrics TemplateOptimizer::step(const SegmentBatch& batch) {
   adam_.step();
   context_.target_policy->parameters().copy_from(params);
 
-  Metrics metrics = zero_metrics();
-  set_metric(metrics, "policy_loss", tape_.value(loss)(0, 0));
-  set_metric(metrics, "temperature", temperature_);
-  set_metric(metrics, "grad_norm_policy", grad_norm);
-  // Diagnostics of the policy before the update, averaged over the valid steps.
-  double valid_rows = 0.0, entropy = 0.0, termination = 0.0;
-  const Matrix controller_entropy =
-      out.controller_logits ? tape_.value(Categorical(*out.controller_logits).entropy()) : Matrix();
-  for (int r = 0; r < rows; ++r) {
-    if (batch.valid[static_cast<std::size_t>(r)] <= 0.f) continue;
-    valid_rows += 1.0;
-    if (out.controller_logits) entropy += controller_entropy(r, 0);
-    if (out.termination_logits) {
-      const float logit = tape_.value(*out.termination_logits)(r, batch.options[static_cast<std::size_t>(r)]);
-      termination += 1.0 / (1.0 + std::exp(-double{logit}));
-    }
-  }
-  if (valid_rows > 0.0) {
-    set_metric(metrics, "option_entropy", entropy / valid_rows);
-    set_metric(metrics, "termination_rate", termination / valid_rows);
-  }
+  const double squares = weights_.cast<double>().squaredNorm();
+  const std::array<double, kMetrics.size()> values = {tape_.value(loss)(0, 0), squares > 0.0 ? 1.0 / squares : 0.0,
+                                                      grad_norm};
+  Metrics metrics;
+  for (std::size_t i = 0; i < kMetrics.size(); ++i) metrics.emplace_back(kMetrics[i].name, values[i]);
   return metrics;
+}
+
+std::vector<MetricInfo> TemplateOptimizer::metric_info() const {
+  std::vector<MetricInfo> info;
+  for (const MetricRow& m : kMetrics) info.push_back({m.name, m.meaning});
+  return info;
 }
 
 void TemplateOptimizer::save(std::ostream& out) const { adam_.save(out); }

@@ -32,6 +32,9 @@ class TemplateOptimizer final : public Optimizer {
  public:
   TemplateOptimizer(const Settings& settings, const OptimizerContext& context);
 
+  // weighted_nll (the loss), weight_ess (effective sample size of the weights w_r) and
+  // grad_norm (before clipping); meanings in metric_info().
+  std::vector<MetricInfo> metric_info() const override;
   Metrics step(const SegmentBatch& batch) override;
   // The only learned state besides the policy: Adam's moments and step count, as a
   // framework tensor archive (ho2/ad/serialization.hpp).

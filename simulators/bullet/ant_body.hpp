@@ -1,5 +1,5 @@
 #pragma once
-// The Ant of seed A.1: a spherical torso with four legs, two torque-controlled
+// The Ant of the HO2 paper's appendix A.1: a spherical torso with four legs, two torque-controlled
 // hinges per leg (hip yaw about the torso's z, ankle pitch lowering the foot), with
 // the geometry, joint ranges and leg order (fl, fr, bl, br) of
 // simulators/mujoco/models/goto_ant.xml (Gym's ant), built as one Featherstone
@@ -21,8 +21,8 @@ class BulletAnt final : public BulletBody {
  public:
   static constexpr int kLegs = 4;
   static constexpr int kJoints = 2 * kLegs;  // link 2l: hip of leg l, link 2l + 1: its ankle
-  static constexpr int kActionSize = kJoints;  // seed Table 9
-  static constexpr int kProprioSize = 41;      // seed Table 9
+  static constexpr int kActionSize = kJoints;  // paper, Table 9
+  static constexpr int kProprioSize = 41;      // paper, Table 9
   // N m at |action| = 1, every joint. Not MuJoCo's gear 150: that model is a 1 kg
   // ant (density 5) whose joints carry armature 1 kg m^2, which Bullet lacks; this
   // one has real link masses (see ant_body.cpp) and a torque that lifts them alike.

@@ -1,5 +1,5 @@
 #pragma once
-// The Ball of seed A.1: a rolling sphere driven by a yaw ("steer") torque about the
+// The Ball of the HO2 paper's appendix A.1: a rolling sphere driven by a yaw ("steer") torque about the
 // vertical and a forward roll torque about the heading's left axis (positive rolls
 // it forwards). The MuJoCo model carries the sphere on an upright torso that yaws;
 // here the sphere is one free rigid body and the torso frame is the upright frame
@@ -16,8 +16,8 @@ namespace ho2 {
 
 class BulletBall final : public BulletBody {
  public:
-  static constexpr int kActionSize = 2;   // seed Table 9
-  static constexpr int kProprioSize = 16;  // seed Table 9
+  static constexpr int kActionSize = 2;   // paper, Table 9
+  static constexpr int kProprioSize = 16;  // paper, Table 9
   static constexpr double kRadius = 0.25;  // m
   static constexpr double kMass = 1.5;     // kg: ball 1 + head 0.5
   static constexpr double kSteerGear = 0.5;  // N m at |action| = 1

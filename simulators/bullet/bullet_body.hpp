@@ -38,7 +38,7 @@ class BulletBody {
   virtual int action_size() const = 0;
   virtual int proprio_size() const = 0;
   // Number of reach points: the floor positions whose entering a target square
-  // counts as "part of its body reaches" it (seed B.4).
+  // counts as "part of its body reaches" it (HO2 paper, B.4).
   virtual int reach_point_count() const = 0;
 
   // Turns an action already clipped to [-1, 1] into motor torques for the next

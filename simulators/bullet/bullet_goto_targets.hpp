@@ -1,5 +1,5 @@
 #pragma once
-// goto_targets on Bullet 3.24 (seed A.1, B.4, Table 9): the Ball or the Ant goes to
+// goto_targets on Bullet 3.24 (HO2 paper, appendices A.1, B.4, Table 9): the Ball or the Ant goes to
 // the one of three targets that the task index selects. Observation groups, sizes,
 // slot meanings, action semantics, reward and success are those of the MuJoCo
 // plugin (simulators/mujoco/README.md), with the backend-independent part shared

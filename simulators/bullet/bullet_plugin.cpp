@@ -10,7 +10,7 @@ namespace {
 
 constexpr std::array<ho2::SettingSpec, 5> kBulletSettings = {{
     {"task", ho2::SettingType::String, "\"goto_targets\"", 0.0, 0.0,
-     "task: go to the target that the task index selects (seed A.1, B.4)", "goto_targets"},
+     "task: go to the target that the task index selects (HO2 paper, A.1, B.4)", "goto_targets"},
     {"body", ho2::SettingType::String, "\"ball\"", 0.0, 0.0,
      "the body that moves: ball (proprio 16, action 2) or ant (proprio 41, action 8)", "ball|ant"},
     {"physics_dt", ho2::SettingType::Float, "0.01", 1.0e-4, 0.05, "seconds per Bullet step", nullptr},

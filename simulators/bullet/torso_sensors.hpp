@@ -1,5 +1,5 @@
 #pragma once
-// Accelerometer, gyroscope and velocimeter of the torso (seed B.4), computed from
+// Accelerometer, gyroscope and velocimeter of the torso (HO2 paper, B.4), computed from
 // the torso's velocities as MuJoCo's site sensors report them: in the torso frame,
 // and the accelerometer measuring specific force (acceleration minus gravity, so a
 // torso at rest reads +g upwards).

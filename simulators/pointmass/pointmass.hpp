@@ -1,6 +1,6 @@
 #pragma once
-// A point mass on a plane that must reach one of three targets (the seed's "go to
-// one of 3 targets" task, A.1 / B.4, with the simplest possible body). Pure C++, no
+// A point mass on a plane that must reach one of three targets (the HO2 paper's "go
+// to one of 3 targets" task, A.1 / B.4, with the simplest possible body). Pure C++, no
 // physics engine: the damped dynamics are integrated exactly, so nothing can blow
 // up and thousands of episodes run per second.
 //

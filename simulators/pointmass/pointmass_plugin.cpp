@@ -10,7 +10,7 @@ namespace {
 
 constexpr std::array<ho2::SettingSpec, 5> kPointMassSettings = {{
     {"task", ho2::SettingType::String, "\"goto_targets\"", 0.0, 0.0,
-     "task: go to the target that the task index selects (seed A.1, B.4)", "goto_targets"},
+     "task: go to the target that the task index selects (HO2 paper, A.1, B.4)", "goto_targets"},
     {"max_episode_steps", ho2::SettingType::Int, "100", 1.0, 1.0e6, "time limit in control steps (truncates)",
      nullptr},
     {"control_dt", ho2::SettingType::Float, "0.1", 1.0e-3, 1.0, "seconds of simulated time per step", nullptr},

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -236,10 +237,13 @@ void check_linear_elu_head(int m, int n, int k, int heads, bool bias_matrix, boo
                                        plain_tape.constant(hw), plain_tape.constant(hb), std::span<const int>(head));
   CHECK(fused_tape.size() == 6);  // five leaves and one node: the hidden layer is not a node
   const double error = (fused_tape.value(fused) - plain_tape.value(plain)).template cast<double>().cwiseAbs().maxCoeff();
-  if (exact)
+  // The fused head sums each row like the AVX-512 narrow kernel does; Eigen's
+  // product of the hidden layer by the head column sums in another order.
+  const double scale = std::max(1.0, double(plain_tape.value(plain).cwiseAbs().maxCoeff()));
+  if (exact && std::string(detail::gemm_kernels()) == "avx512")
     CHECK(error == 0.0);
   else
-    CHECK(error <= 1e-5);
+    CHECK(error <= 1e-5 * scale);
   CHECK(plain_tape.value(plain).col(0).maxCoeff() - plain_tape.value(plain).col(0).minCoeff() > 1e-2);
 }
 

@@ -1,4 +1,4 @@
-# Option analysis (seed A.1, Table 2, Figure 10): the statistics against hand-computed
+# Option analysis (HO2 paper, appendix A.1, Table 2, Figure 10): the statistics against hand-computed
 # values, t-SNE on separated clusters, analysis.json round trips, and `ho2 analyze`
 # (single runs and --compare) end to end on short point-mass runs.
 ho2_add_test(NAME test_analysis

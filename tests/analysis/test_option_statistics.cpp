@@ -1,4 +1,4 @@
-// Option entropy and switch rate (seed Table 2) on hand-made option sequences.
+// Option entropy and switch rate (HO2 paper, Table 2) on hand-made option sequences.
 #include <doctest/doctest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Silhouette score (the seed's cluster score, Table 2) against hand-computed values,
+// Silhouette score (the HO2 paper's cluster score, Table 2) against hand-computed values,
 // and its limits on separated and overlapping point sets.
 #include <doctest/doctest.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Reference posteriors by enumerating every option sequence of a segment, straight
-// from the generative model (notes: "The option policy"): o_0 ~ pi_C,
+// from the generative model (docs/algorithm.md, "The option policy"): o_0 ~ pi_C,
 // o_t ~ pi_H(. | s_t, o_{t-1}), a_t ~ pi_L(. | s_t, o_t). All probabilities in
 // plain (not log) space, double precision. Rows are time-major (r = t * B + b).
 #include <cmath>
@@ -67,7 +67,7 @@ inline MatrixD brute_force_posterior(const SegmentProbs& p) {
   return alpha;
 }
 
-// The same posterior with at most `max_switches` terminations (seed Eq. 17): every
+// The same posterior with at most `max_switches` terminations (HO2 paper, Eq. 17): every
 // step tau >= 1 is an event, "stay" (1 - beta(o_{tau-1})) or "terminate and draw o"
 // (beta(o_{tau-1}) pi_C(o)), so the (K+1)^t event sequences with their switch counts
 // are enumerated and those over the limit dropped.

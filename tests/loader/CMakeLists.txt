@@ -10,10 +10,14 @@ function(loader_test_plugin name)
   target_link_libraries(${name} PRIVATE ho2_framework)
 endfunction()
 
-set(broken_plugins good_sim duplicate_sim abi_mismatch no_manifest throwing_factory missing_factory)
+set(broken_plugins good_sim duplicate_sim abi_mismatch old_abi align16_sim no_manifest throwing_factory
+                   missing_factory)
 foreach(p ${broken_plugins})
   loader_test_plugin(${p})
 endforeach()
+# Another Eigen alignment than the framework's (32 with AVX, 64 with AVX-512): the
+# build fingerprint check must refuse it.
+target_compile_definitions(align16_sim PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
 
 ho2_add_test(NAME test_loader SOURCES test_loader.cpp)
 ho2_add_test(NAME test_config SOURCES test_config.cpp)

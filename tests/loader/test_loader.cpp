@@ -1,10 +1,14 @@
 // Every loader error class, each triggered by a small deliberately broken plugin.
 #include <doctest/doctest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "ho2/ad/eigen_core.hpp"  // EIGEN_*_VERSION
 #include "ho2/errors.hpp"
 #include "ho2/plugin_loader.hpp"
 #include "ho2/simulator.hpp"
@@ -95,6 +99,75 @@ TEST_CASE("an ABI mismatch names both versions") {
   CHECK(contains(msg, "ABI " + std::to_string(kAbiVersion + 41)));
   CHECK(contains(msg, "has ABI " + std::to_string(kAbiVersion)));
   CHECK(contains(msg, "9.0.0"));
+}
+
+TEST_CASE("a plugin from before the build fingerprint is refused by its ABI version") {
+  const auto msg = message_of<AbiMismatch>([] { PluginLibrary::open(plugin("old_abi")); });
+  CHECK(contains(msg, "ABI 4"));
+  CHECK(contains(msg, "has ABI " + std::to_string(kAbiVersion)));
+}
+
+TEST_CASE("a plugin built with another EIGEN_MAX_ALIGN_BYTES is AbiMismatch naming the field and both values") {
+  const std::uint32_t ours = framework_fingerprint().eigen_max_align_bytes;
+  if (ours == 16) {  // a build without AVX: 16 is the framework's own alignment
+    MESSAGE("the framework itself has EIGEN_MAX_ALIGN_BYTES = 16; nothing to refuse");
+    CHECK(PluginLibrary::open(plugin("align16_sim"))->plugins().size() == 1);
+    return;
+  }
+  const auto msg = message_of<AbiMismatch>([] { PluginLibrary::open(plugin("align16_sim")); });
+  CHECK(contains(msg, plugin("align16_sim").string()));
+  CHECK(contains(msg, "EIGEN_MAX_ALIGN_BYTES = 16, this framework with " + std::to_string(ours)));
+  CHECK(contains(msg, "rebuild the plugin with the framework's compile flags"));
+}
+
+TEST_CASE("a plugin built like the framework carries the framework's fingerprint") {
+  auto lib = PluginLibrary::open(plugin("good_sim"));
+  CHECK(fingerprint_mismatches(lib->fingerprint(), framework_fingerprint()).empty());
+  CHECK(contains(describe(lib->fingerprint()), "EIGEN_MAX_ALIGN_BYTES = "));
+}
+
+TEST_CASE("the fingerprint comparison names each differing field with both values") {
+  const BuildFingerprint base = framework_fingerprint();
+  CHECK(fingerprint_mismatches(base, base).empty());
+  const std::pair<std::uint32_t BuildFingerprint::*, const char*> fields[] = {
+      {&BuildFingerprint::compiler_major, "compiler major version"},
+      {&BuildFingerprint::glibcxx_use_cxx11_abi, "_GLIBCXX_USE_CXX11_ABI"},
+      {&BuildFingerprint::eigen_version, "Eigen version"},
+      {&BuildFingerprint::eigen_max_align_bytes, "EIGEN_MAX_ALIGN_BYTES"},
+      {&BuildFingerprint::eigen_max_static_align_bytes, "EIGEN_MAX_STATIC_ALIGN_BYTES"},
+      {&BuildFingerprint::eigen_malloc_already_aligned, "EIGEN_MALLOC_ALREADY_ALIGNED"},
+      {&BuildFingerprint::eigen_index_size, "sizeof(Eigen::Index)"},
+      {&BuildFingerprint::eigen_default_to_row_major, "EIGEN_DEFAULT_TO_ROW_MAJOR"},
+      {&BuildFingerprint::scalar_size, "sizeof(ho2::Matrix::Scalar)"},
+      {&BuildFingerprint::scalar_is_float, "ho2::Matrix::Scalar is float"},
+      {&BuildFingerprint::sizeof_string, "sizeof(std::string)"},
+      {&BuildFingerprint::sizeof_vector, "sizeof(std::vector<int>)"},
+  };
+  for (const auto& [member, name] : fields) {
+    CAPTURE(name);
+    BuildFingerprint other = base;
+    other.*member = base.*member == 1 ? 0 : 1;
+    const auto diff = fingerprint_mismatches(other, base);
+    REQUIRE(diff.size() == 1);
+    CHECK(diff[0].rfind(std::string(name) + " = ", 0) == 0);
+    CHECK(contains(diff[0], ", this framework with "));
+  }
+  BuildFingerprint other = base;
+  other.compiler_family = base.compiler_family == CompilerFamily::Clang ? CompilerFamily::Gcc : CompilerFamily::Clang;
+  other.std_library = base.std_library == StdLibrary::Libcxx ? StdLibrary::Libstdcxx : StdLibrary::Libcxx;
+  const auto diff = fingerprint_mismatches(other, base);
+  REQUIRE(diff.size() == 2);  // in the fixed order
+  CHECK(diff[0].rfind("compiler = ", 0) == 0);
+  CHECK(diff[1].rfind("C++ standard library = ", 0) == 0);
+  other = base;
+  other.eigen_version = 30302;
+  other.eigen_max_align_bytes = 16;
+  CHECK(fingerprint_mismatches(other, base) ==
+        std::vector<std::string>{"Eigen version = 3.3.2, this framework with " + std::to_string(EIGEN_WORLD_VERSION) +
+                                     "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                                     std::to_string(EIGEN_MINOR_VERSION),
+                                 "EIGEN_MAX_ALIGN_BYTES = 16, this framework with " +
+                                     std::to_string(base.eigen_max_align_bytes)});
 }
 
 TEST_CASE("a factory that throws is FactoryError carrying the cause") {

@@ -7,6 +7,8 @@
 #include <limits>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/ad/serialization.hpp"
@@ -19,7 +21,13 @@ namespace {
 
 struct Faults {
   bool nan_metric = false;
-  bool wrong_name = false;
+  bool wrong_name = false;        // step() returns a name it never declared
+  bool extra_metric = false;      // step() returns one metric more than declared
+  bool duplicate_name = false;    // declares a name twice (and returns it twice)
+  bool order_changes = false;     // swaps two metrics on every second step
+  bool none_declared = false;     // declares (and returns) nothing
+  bool bad_column_name = false;   // declares "Loss-Total"
+  bool no_meaning = false;        // declares a metric with an empty meaning
   bool frozen = false;            // never changes the policy
   bool nondeterministic = false;  // depends on a process-wide counter
   bool forgetful = false;         // does not save its RNG
@@ -32,6 +40,17 @@ class ToyOptimizer final : public ho2::Optimizer {
  public:
   ToyOptimizer(const ho2::OptimizerContext& c, Faults f) : context_(c), rng_(c.seed), faults_(f) {}
 
+  std::vector<ho2::MetricInfo> metric_info() const override {
+    if (faults_.none_declared) return {};
+    std::vector<ho2::MetricInfo> info = {{"toy_loss", "the noise of the step plus the step count"},
+                                         {"toy_noise", "the noise the parameters moved by"},
+                                         {"steps", "learner steps so far"}};
+    if (faults_.duplicate_name) info[2].name = "toy_loss";
+    if (faults_.bad_column_name) info[0].name = "Loss-Total";
+    if (faults_.no_meaning) info[1].meaning.clear();
+    return info;
+  }
+
   ho2::Metrics step(const ho2::SegmentBatch& batch) override {
     static int calls = 0;  // shared by every instance: what the nondeterministic fault reads
     ++steps_;
@@ -39,10 +58,14 @@ class ToyOptimizer final : public ho2::Optimizer {
     if (faults_.nondeterministic) noise += ++calls;
     if (!faults_.frozen)
       for (ho2::Parameter& p : context_.policy->parameters()) p.value.array() += static_cast<float>(1e-3 * noise);
+    const double values[] = {noise + static_cast<double>(steps_), noise, static_cast<double>(steps_)};
     ho2::Metrics m;
-    for (const char* name : ho2::kOptimizerMetricNames) m.emplace_back(name, noise + static_cast<double>(steps_));
-    if (faults_.nan_metric) m[3].second = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<ho2::MetricInfo> info = metric_info();
+    for (std::size_t i = 0; i < info.size(); ++i) m.emplace_back(info[i].name, values[i]);
+    if (faults_.nan_metric) m[1].second = std::numeric_limits<double>::quiet_NaN();
     if (faults_.wrong_name) m[1].first = "loss";
+    if (faults_.extra_metric) m.emplace_back("toy_extra", 0.0);
+    if (faults_.order_changes && steps_ % 2 == 0) std::swap(m[0], m[1]);
     return m;
   }
 
@@ -99,20 +122,42 @@ TEST_CASE("a well-behaved optimizer passes every check") {
     const auto report = run({}, o);
     INFO(summary(report));
     CHECK(report.passed());
-    CHECK(report.checks.size() == 5);
+    CHECK(report.checks.size() == 9);
   }
 }
 
 TEST_CASE("each broken optimizer fails the check that names its fault") {
-  CHECK_FALSE(passed(run({.nan_metric = true}), "metrics"));
-  CHECK_FALSE(passed(run({.wrong_name = true}), "metrics"));
+  // (the metrics faults: the next test case)
   CHECK_FALSE(passed(run({.frozen = true}), "policy_changes"));
   CHECK_FALSE(passed(run({.nondeterministic = true}), "determinism"));
   CHECK_FALSE(passed(run({.forgetful = true}), "save_load"));
   CHECK_FALSE(passed(run({.lenient = true}), "load_rejects_truncated"));
   // and nothing else breaks for a single fault
   const auto frozen = run({.frozen = true});
-  CHECK(passed(frozen, "metrics"));
+  CHECK(passed(frozen, "metrics_match_declaration"));
+  CHECK(passed(frozen, "metrics_finite"));
   CHECK(passed(frozen, "determinism"));
   CHECK(passed(frozen, "save_load"));
+}
+
+TEST_CASE("each metrics fault fails its own check only") {
+  struct Case {
+    Faults faults;
+    const char* check;
+  };
+  const Case cases[] = {{{.nan_metric = true}, "metrics_finite"},
+                        {{.wrong_name = true}, "metrics_match_declaration"},
+                        {{.extra_metric = true}, "metrics_match_declaration"},
+                        {{.order_changes = true}, "metrics_match_declaration"},
+                        {{.duplicate_name = true}, "metric_names_unique"},
+                        {{.none_declared = true}, "metrics_declared"},
+                        {{.bad_column_name = true}, "metric_names_valid"},
+                        {{.no_meaning = true}, "metric_names_valid"}};
+  for (const Case& c : cases) {
+    const auto report = run(c.faults);
+    INFO(c.check << "\n" << summary(report));
+    for (const auto& check : report.checks)
+      if (check.name != c.check) CHECK_MESSAGE(check.passed, check.name);
+    CHECK_FALSE(passed(report, c.check));
+  }
 }

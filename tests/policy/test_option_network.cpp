@@ -1,4 +1,4 @@
-// OptionNetwork: initial mean spread (seed B.1) and scale, information asymmetry
+// OptionNetwork: initial mean spread (HO2 paper, B.1) and scale, information asymmetry
 // (a part's output ignores groups it does not see), multi-task heads, settings.
 #include <doctest/doctest.h>
 
@@ -200,7 +200,7 @@ TEST_CASE("parts are present as configured") {
   CHECK(m.termination.size() == 0);
 }
 
-TEST_CASE("network settings: defaults follow seed Table 3") {
+TEST_CASE("network settings: defaults follow paper Table 3") {
   const std::vector<SettingSpec> table = {policy_settings::kTorso,
                                           policy_settings::kHead,
                                           policy_settings::kActivation,

@@ -1,14 +1,20 @@
 // The runtime end to end on the point mass: sync mode is bit-reproducible, a run
-// resumed from a checkpoint equals the uninterrupted run, checkpoints are checked
-// (learning itself: test_learning.cpp).
+// resumed from a checkpoint equals the uninterrupted run, checkpoints are checked,
+// metrics.csv has the runtime's columns plus the optimizer's declared ones (learning
+// itself: test_learning.cpp).
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "ho2/ad/parameter_set.hpp"
+#include "ho2/errors.hpp"
 #include "ho2/experiment_config.hpp"
 #include "ho2/runtime/checkpoint.hpp"
 #include "ho2/runtime/trainer.hpp"
@@ -133,4 +139,117 @@ TEST_CASE("the run folder has the resolved config, metrics, plot and checkpoints
                           "eval_return_target_0", "critic_loss", "kl_mean", "temperature", "option_entropy",
                           "switch_rate", "blowups"})
     CHECK_MESSAGE(header.find(col) != std::string::npos, col);
+}
+
+namespace {
+
+// The point mass trained by another optimizer: `optimizer` is the whole [optimizer]
+// section, `plugin_dir` an extra plugin folder (or "").
+ExperimentConfig short_run(const std::string& optimizer, const std::string& plugin_dir = "") {
+  std::string toml = R"(
+[experiment]
+name = "pointmass-optimizer-metrics"
+seed = 3
+
+[simulator]
+plugin = "pointmass"
+control_dt = 0.4
+max_episode_steps = 30
+
+[policy]
+plugin = "options"
+torso = [32]
+num_options = 3
+
+[inference]
+plugin = "forward"
+
+[runner]
+mode = "sync"
+env_steps = 1200
+min_replay = 200
+batch_size = 16
+segment_length = 4
+learner_steps_per_env_step = 0.5
+eval_every = 600
+eval_episodes = 2
+log_every = 200
+checkpoint_every = 1200
+learner_threads = 1
+)";
+  toml += optimizer;
+  if (!plugin_dir.empty()) toml += "\n[plugins]\npaths = [\"" + plugin_dir + "\"]\n";
+  return load_experiment_text(toml, fs::path(HO2_SOURCE_DIR) / "configs" / "optimizer_metrics_test.toml");
+}
+
+}  // namespace
+
+TEST_CASE("metrics.csv has the runtime's columns plus exactly the optimizer's declared ones") {
+  const fs::path dir = fresh_dir("template_optimizer");
+  const TrainSummary s = train(short_run("[optimizer]\nplugin = \"template_optimizer\"\ntemperature = 0.5\n"), dir);
+  CHECK(s.env_steps == 1200);
+  REQUIRE(s.learner_steps > 100);
+  const std::vector<std::vector<std::string>> table = ho2_test::read_csv(dir / "metrics.csv");
+  REQUIRE(table.size() >= 6);
+  const std::vector<std::string> runtime = {
+      "env_steps",          "learner_steps",        "wall_s",           "env_steps_per_s",
+      "learner_steps_per_s", "episodes",            "train_return_mean", "train_success_mean",
+      "switch_rate",        "blowups",              "replay_transitions", "eval_return_mean",
+      "eval_success_mean",  "eval_return_target_0", "eval_success_target_0", "eval_return_target_1",
+      "eval_success_target_1", "eval_return_target_2", "eval_success_target_2"};
+  // The template's own metrics in its declared order, none of MPO's.
+  std::vector<std::string> expected = runtime;
+  for (const char* m : {"weighted_nll", "weight_ess", "grad_norm"}) expected.push_back(m);
+  CHECK(table.front() == expected);
+
+  // Every row after learning started has every metric, finite; each changes over
+  // the run; the ESS lies in [1, valid rows of a batch].
+  const std::size_t first = runtime.size();
+  std::vector<std::set<std::string>> seen(3);
+  int learning_rows = 0;
+  double learner_steps = 0;
+  for (std::size_t r = 1; r < table.size(); ++r) {
+    const std::vector<std::string>& row = table[r];
+    if (std::stod(row[1]) == learner_steps) continue;  // no learner step since the previous row
+    learner_steps = std::stod(row[1]);
+    ++learning_rows;
+    REQUIRE(row.size() == expected.size());
+    for (std::size_t i = 0; i < 3; ++i) {
+      INFO("row " << r << " " << expected[first + i] << " = '" << row[first + i] << "'");
+      REQUIRE(!row[first + i].empty());
+      CHECK(std::isfinite(std::stod(row[first + i])));
+      seen[i].insert(row[first + i]);
+    }
+    const double ess = std::stod(row[first + 1]);
+    CHECK(ess >= 1.0);
+    CHECK(ess <= 4.0 * 16.0);
+  }
+  CHECK(learning_rows >= 4);
+  for (std::size_t i = 0; i < 3; ++i) CHECK_MESSAGE(seen[i].size() >= 3, expected[first + i]);
+  // Fitting the weighted replayed behaviour: the loss of the last row is below the first's.
+  double first_nll = 0, last_nll = 0;
+  bool any = false;
+  for (std::size_t r = 1; r < table.size(); ++r)
+    if (!table[r][first].empty()) {
+      if (!any) first_nll = std::stod(table[r][first]);
+      last_nll = std::stod(table[r][first]);
+      any = true;
+    }
+  INFO("weighted_nll: first row " << first_nll << ", last row " << last_nll);
+  CHECK(last_nll < first_nll);
+}
+
+TEST_CASE("an optimizer metric named like a runtime column stops the run before it writes anything") {
+  const fs::path dir = fresh_dir("clashing_optimizer");
+  const ExperimentConfig cfg = short_run("[optimizer]\nplugin = \"clashing_optimizer\"\n", HO2_TEST_PLUGIN_DIR);
+  std::string message;
+  try {
+    train(cfg, dir);
+  } catch (const PluginError& e) {
+    message = e.what();
+  }
+  INFO(message);
+  CHECK(message.find("optimizer plugin 'clashing_optimizer'") != std::string::npos);
+  CHECK(message.find("'eval_return_mean'") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir / "metrics.csv"));
 }

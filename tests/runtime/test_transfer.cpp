@@ -1,4 +1,4 @@
-// Sequential transfer (seed B.3) through the runtime on the point mass: options
+// Sequential transfer (HO2 paper, appendix B.3) through the runtime on the point mass: options
 // pre-trained on two tasks are taken into a run on the third (task counts differ),
 // frozen or fine-tuned; mismatched parameters are refused with a TransferError.
 #include <doctest/doctest.h>

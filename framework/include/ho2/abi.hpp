@@ -2,16 +2,19 @@
 // The plugin ABI: plain data a plugin library exports next to its factories.
 //
 // The loader reads `PluginManifest` (through the Boost.DLL alias
-// `ho2_plugin_manifest`) and checks its magic and ABI version before it calls a
-// single function of the plugin. Everything here is plain data (no virtuals, no
+// `ho2_plugin_manifest`) and checks its magic, ABI version and build fingerprint
+// before it calls a single function of the plugin. Everything here is plain data (no virtuals, no
 // std:: types) so that reading it is safe even when the plugin was built against
 // another framework version.
 #include <cstdint>
 
 namespace ho2 {
 
-// Bump whenever an interface header, Settings or a factory signature changes.
-inline constexpr std::uint32_t kAbiVersion = 3;  // 3: Parameter::trainable
+// Bump whenever an interface header, Settings, a factory signature or the manifest
+// layout changes.
+// 4: Optimizer::metric_info
+// 5: build fingerprint in the manifest
+inline constexpr std::uint32_t kAbiVersion = 5;
 inline constexpr std::uint32_t kManifestMagic = 0x484F3250u;  // "HO2P"
 
 enum class PluginKind : std::uint32_t { Simulator = 0, PolicyHead = 1, InferenceEngine = 2, Optimizer = 3 };
@@ -46,19 +49,48 @@ struct SettingSpec {
 
 struct PluginDescriptor {
   PluginKind kind;
-  const char* name;         // equals the plugin's folder name
+  const char* name;         // C identifier, unique per kind among the loaded plugins
   const char* version;      // the plugin's own version, e.g. "1.0.0"
   const char* description;  // one line
   const SettingSpec* settings;
   std::uint32_t num_settings;
 };
 
+// What the binary layout of the framework's public types depends on besides the
+// headers themselves (which kAbiVersion covers): compiler, standard library and
+// Eigen configuration of the translation unit that exported the manifest. Filled in
+// by HO2_BUILD_FINGERPRINT (ho2/build_fingerprint.hpp) with the including TU's
+// macros; the loader compares it field by field with libho2.so's own.
+enum class CompilerFamily : std::uint32_t { Other = 0, Gcc = 1, Clang = 2 };
+enum class StdLibrary : std::uint32_t { Other = 0, Libstdcxx = 1, Libcxx = 2 };
+inline constexpr std::uint32_t kNotApplicable = 0xFFFFFFFFu;  // e.g. the dual ABI flag without libstdc++
+
+struct BuildFingerprint {
+  CompilerFamily compiler_family;
+  std::uint32_t compiler_major;
+  StdLibrary std_library;
+  std::uint32_t glibcxx_use_cxx11_abi;         // _GLIBCXX_USE_CXX11_ABI, or kNotApplicable
+  std::uint32_t eigen_version;                 // world * 10000 + major * 100 + minor
+  std::uint32_t eigen_max_align_bytes;         // EIGEN_MAX_ALIGN_BYTES
+  std::uint32_t eigen_max_static_align_bytes;  // EIGEN_MAX_STATIC_ALIGN_BYTES
+  std::uint32_t eigen_malloc_already_aligned;  // EIGEN_MALLOC_ALREADY_ALIGNED (how aligned_free frees)
+  std::uint32_t eigen_index_size;              // sizeof(Eigen::Index)
+  std::uint32_t eigen_default_to_row_major;    // EIGEN_DEFAULT_TO_ROW_MAJOR defined
+  std::uint32_t scalar_size;                   // sizeof(ho2::Matrix::Scalar)
+  std::uint32_t scalar_is_float;               // ho2::Matrix::Scalar is float
+  std::uint32_t sizeof_string;                 // sizeof(std::string): catch-all for the std:: layouts
+  std::uint32_t sizeof_vector;                 // sizeof(std::vector<int>) (_GLIBCXX_DEBUG changes it)
+};
+
+// magic and abi_version come first and never move: a manifest of any ABI version is
+// identified and refused by its version before the loader reads anything else.
 struct PluginManifest {
   std::uint32_t magic;        // kManifestMagic
   std::uint32_t abi_version;  // kAbiVersion of the framework the plugin was built with
   const char* framework_version;
   const PluginDescriptor* plugins;
   std::uint32_t num_plugins;
+  BuildFingerprint build;  // since ABI 5
 };
 
 }  // namespace ho2

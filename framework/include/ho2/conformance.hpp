@@ -46,18 +46,18 @@ struct SimulatorConformanceOptions {
 ConformanceReport check_simulator(const std::function<PluginPtr<Simulator>()>& make,
                                   const SimulatorConformanceOptions& options = {});
 
-// Optimizer suite: one learner step returns finite metrics with the fixed names
-// (kOptimizerMetricNames, in that order); the step changes the online policy;
-// save -> load into a fresh instance then the next step is identical; two
-// instances with one seed step identically; a truncated state is rejected with
-// SerializationError. The suite trains a small built-in option policy (linear
-// heads; controller and terminations as configured) with exact forward inference
-// on random segments that contain a termination and padding.
+// Optimizer suite: metric_info() declares at least one metric (metrics_declared),
+// no name twice (metric_names_unique), each name a valid column name -- lowercase
+// letters, digits and underscores, starting with a letter -- with a non-empty
+// meaning (metric_names_valid); every step() returns exactly the declared names in
+// the declared order, on every step (metrics_match_declaration), with finite values
+// (metrics_finite); the step changes the online policy; save -> load into a fresh
+// instance then the next step is identical; two instances with one seed step
+// identically; a truncated state is rejected with SerializationError. The suite
+// trains a small built-in option policy (linear heads; controller and terminations
+// as configured) with exact forward inference on random segments that contain a
+// termination and padding.
 struct OptimizerContext;
-inline constexpr const char* kOptimizerMetricNames[] = {
-    "critic_loss", "policy_loss",   "temperature",     "temperature_loss", "kl_mean",          "kl_cov",
-    "kl_controller", "kl_termination", "dual_mean",     "dual_cov",         "dual_controller",  "dual_termination",
-    "q_mean",      "option_entropy", "termination_rate", "grad_norm_policy", "grad_norm_critic"};
 struct OptimizerConformanceOptions {
   int num_options = 3;        // K of the built-in policy (1: flat)
   bool controller = true;     // pi_C logits (needed when num_options > 1)

@@ -2,7 +2,8 @@
 // Experiment files: one TOML file composes an experiment from plugins.
 //
 //   [experiment]  name, seed, output          (framework settings)
-//   [plugins]     paths = ["dir", "lib.so"]   (searched before HO2_PLUGIN_PATH)
+//   [plugins]     paths = ["dir", "lib.so"]   (searched before HO2_PLUGIN_PATH; relative
+//                                             to the experiment file's folder)
 //   [simulator]   plugin = "mujoco", then that plugin's settings
 //   [policy]      plugin = "options", ...
 //   [inference]   plugin = "forward", ...

@@ -32,12 +32,19 @@ struct SegmentBatch {
   std::vector<float> valid;      // T*B: 0 for padding past the end of an episode
   std::vector<int> tasks;        // B: the task that generated each segment
   // T*B: log pi_L(a_t | s_t, o_t) of the acting policy for the executed option, or
-  // empty when the actors did not record it. Added for the off-policy correction of
-  // Retrace (mpo critic_target = "retrace"), which needs the behaviour density.
+  // empty when the actors did not record it. Retrace's off-policy correction (mpo
+  // critic_target = "retrace") needs this behaviour density.
   std::vector<float> behaviour_log_probs;
 };
 
 using Metrics = std::vector<std::pair<std::string, double>>;
+
+// One metric an optimizer reports: a metrics.csv column name (lowercase letters,
+// digits and underscores, starting with a letter) and what it measures, in one line.
+struct MetricInfo {
+  std::string name;
+  std::string meaning;
+};
 
 // What an optimizer works on. The references outlive the optimizer.
 struct OptimizerContext {
@@ -52,7 +59,12 @@ class Optimizer {
  public:
   virtual ~Optimizer() = default;
 
-  // One learner step; returns named metrics (losses, KLs, duals, mean Q, ...).
+  // The metrics every step() returns, in this order; metrics.csv gets one column per
+  // name after the runtime's own. The list never changes during the optimizer's life.
+  virtual std::vector<MetricInfo> metric_info() const = 0;
+
+  // One learner step; returns exactly the metrics of metric_info(), names and order
+  // included (losses, KLs, duals, mean Q, ...), each finite.
   virtual Metrics step(const SegmentBatch& batch) = 0;
 
   // Everything besides the online policy that a resumed run needs (critics, target

@@ -4,8 +4,9 @@
 // PluginLibrary opens one file and validates it in this order, before any plugin
 // function is called: the file exists; it is an ELF shared object that the dynamic
 // loader accepts; it exports the `ho2_plugin_manifest` alias; the manifest's magic
-// and ABI version match this framework. PluginRegistry gathers the libraries of the
-// search path and creates plugins by kind and name.
+// and ABI version match this framework; so does its build fingerprint (compiler,
+// dual ABI, Eigen version and alignment, ...). PluginRegistry gathers the libraries
+// of the search path and creates plugins by kind and name.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -51,14 +52,23 @@ struct PluginInfo {
   SettingSchema settings;
 };
 
+// The build fingerprint libho2.so was compiled with (HO2_BUILD_FINGERPRINT).
+const BuildFingerprint& framework_fingerprint();
+// The fields in which `plugin` differs from `framework`, in a fixed order, each as
+// "EIGEN_MAX_ALIGN_BYTES = 16, this framework with 32"; empty when they agree.
+std::vector<std::string> fingerprint_mismatches(const BuildFingerprint& plugin, const BuildFingerprint& framework);
+// Every field on one line: "compiler = gcc, compiler major version = 12, ...".
+std::string describe(const BuildFingerprint& fingerprint);
+
 class PluginLibrary {
  public:
   // Opens and validates `file`; throws PluginFileMissing, NotASharedLibrary,
-  // NotAnHo2Plugin or AbiMismatch.
+  // NotAnHo2Plugin or AbiMismatch (another ABI version or build fingerprint).
   static std::shared_ptr<PluginLibrary> open(const std::filesystem::path& file);
 
   const std::filesystem::path& file() const { return file_; }
   const std::string& framework_version() const { return framework_version_; }
+  const BuildFingerprint& fingerprint() const { return fingerprint_; }
   const std::vector<PluginInfo>& plugins() const { return plugins_; }
   // nullptr when the library has no plugin of that kind and name.
   const PluginInfo* find(PluginKind kind, const std::string& name) const;
@@ -81,6 +91,7 @@ class PluginLibrary {
 
   std::filesystem::path file_;
   std::string framework_version_;
+  BuildFingerprint fingerprint_{};
   std::vector<PluginInfo> plugins_;
   std::shared_ptr<Impl> impl_;  // the loaded library; every created object holds it
 };

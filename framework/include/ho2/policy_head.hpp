@@ -4,7 +4,7 @@
 //
 // Per row it produces K Gaussian options pi_L(a | s, o) (diagonal), the logits of
 // the high-level controller pi_C(o | s) and the logits of the terminations
-// beta(s, o) (notes: "The option policy"). A flat MPO policy is K = 1 with neither
+// beta(s, o) (docs/algorithm.md, "The option policy"). A flat MPO policy is K = 1 with neither
 // logits; a mixture (RHPO) has controller logits but no terminations (beta == 1:
 // a fresh controller draw every step).
 #include <cstdint>

@@ -7,7 +7,10 @@
 //   HO2_REGISTER_SIMULATOR(pointmass, PointMass, "1.0.0", "A point mass on a plane", kSettings)
 //   HO2_PLUGIN_MANIFEST(HO2_DESCRIPTOR(simulator, pointmass))
 //
-// The name must be a C identifier and equal the plugin folder's name. Settings
+// The name must be a C identifier (it is part of the exported factory symbol
+// ho2_factory_<kind>_<name>) and unique per kind among the loaded plugins; it need
+// not match the folder or the library (plugins/template's libho2_template.so
+// registers template_simulator, template_policy, ...). Settings
 // tables are constexpr C arrays or std::array (std::array<ho2::SettingSpec, 0> for
 // none), and descriptors and manifest are constant-initialised, so the loader can
 // read them before any code of the plugin runs.
@@ -16,6 +19,7 @@
 #include <iterator>
 
 #include "ho2/abi.hpp"
+#include "ho2/build_fingerprint.hpp"
 #include "ho2/plugin_api.hpp"
 #include "ho2/version.hpp"
 
@@ -61,11 +65,13 @@
   BOOST_DLL_ALIAS(ho2_factories::create_optimizer_##name, ho2_factory_optimizer_##name)
 
 // Exports the library's manifest; list every HO2_DESCRIPTOR(kind, name) it registers.
+// The manifest records this TU's build fingerprint (compiler, dual ABI, Eigen version
+// and alignment, ...): the loader refuses the library when it differs from libho2's.
 #define HO2_PLUGIN_MANIFEST(...)                                                                  \
   namespace ho2_factories {                                                                       \
   constexpr ::ho2::PluginDescriptor ho2_manifest_entries[] = {__VA_ARGS__};                       \
   constexpr ::ho2::PluginManifest ho2_manifest = {                                                    \
       ::ho2::kManifestMagic, ::ho2::kAbiVersion, HO2_VERSION_STRING, ho2_manifest_entries,        \
-      static_cast<std::uint32_t>(std::size(ho2_manifest_entries))};                               \
+      static_cast<std::uint32_t>(std::size(ho2_manifest_entries)), HO2_BUILD_FINGERPRINT};        \
   }                                                                                               \
   BOOST_DLL_ALIAS(ho2_factories::ho2_manifest, ho2_plugin_manifest)

@@ -1,6 +1,7 @@
 #pragma once
-// Thread count of the numeric kernels: Eigen's matrix products and the framework's
-// OpenMP-parallel elementwise loops both follow this setting.
+// Thread count of the numeric kernels: the tape's matrix products and the framework's
+// OpenMP-parallel elementwise loops follow this setting (Eigen's own threading stays
+// off, so that results do not depend on it).
 
 namespace ho2 {
 

@@ -1,14 +1,13 @@
 #pragma once
-// The tape's one ELU, elu(v) = v for v > 0 and exp(v) - 1 otherwise (seed Table 3's
-// activation), shared by the elu op and the product's fused epilogue so that both
-// give the same value for every entry. In single precision on AVX-512 the
+// The tape's one ELU, elu(v) = v for v > 0 and exp(v) - 1 otherwise (the HO2
+// paper's activation, Table 3), shared by the elu op and the product's fused
+// epilogue so that both give the same value for every entry. In single precision on AVX-512 the
 // exponential is exp_nonpositive below, built for the epilogue: it runs after every
-// tile of the learner's 256 x 256 products, where Eigen's general pexp cost 7% of a
-// product and the Taylor series this replaces 6%.
+// tile of the learner's 256 x 256 products, where Eigen's general pexp costs 7% of a
+// product and a plain Taylor series of exp 6%.
 #include "ho2/ad/eigen_core.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <type_traits>
 
 #if defined(__AVX512F__)
@@ -57,15 +56,18 @@ inline __m512 elu_ps(__m512 v) {
 }
 #endif
 
-// Eigen functor for x.unaryExpr(): every float element, in packets or alone, goes
-// through elu_ps where it is built, so results do not depend on an element's position.
+// Eigen functor for x.unaryExpr(): every element, in packets or alone, goes through
+// the same packet code (elu_ps for float where it is built), so results do not
+// depend on an element's position.
 template <class T>
 struct EluFunctor {
   T operator()(const T& v) const {
 #if defined(__AVX512F__)
     if constexpr (std::is_same_v<T, float>) return _mm512_cvtss_f32(elu_ps(_mm512_set1_ps(v)));
 #endif
-    return v <= T(0) ? std::exp(v) - T(1) : v;
+    // A lone element goes through the packet code too (std::exp rounds differently).
+    using Packet = typename Eigen::internal::packet_traits<T>::type;
+    return Eigen::internal::pfirst(packetOp(Eigen::internal::pset1<Packet>(v)));
   }
   template <class Packet>
   Packet packetOp(const Packet& v) const {

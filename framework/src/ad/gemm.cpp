@@ -10,6 +10,8 @@
 
 #include "elu.hpp"
 #include "gemm_narrow.hpp"
+#include "ho2/ad/parallel.hpp"
+#include "ho2/threads.hpp"
 
 #include <omp.h>
 
@@ -32,24 +34,50 @@ using Map = Eigen::Map<MatrixT<T>, 0, Eigen::OuterStride<>>;
 template <class T>
 using ConstMap = Eigen::Map<const MatrixT<T>, 0, Eigen::OuterStride<>>;
 
+// Rows r0 .. r0 + rows - 1 of c through Eigen's (single-threaded) kernels.
 template <class T>
-void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, MatrixView<T> c, bool accumulate,
-                const T* bias, Eigen::Index bias_stride, Epilogue epilogue) {
-  const ConstMap<T> am(a.data, a.rows, a.cols, Eigen::OuterStride<>(a.stride));
+void eigen_gemm_rows(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, MatrixView<T> c,
+                     bool accumulate, const T* bias, Eigen::Index bias_stride, Epilogue epilogue, Eigen::Index r0,
+                     Eigen::Index rows) {
+  const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
+  const Eigen::Index depth = ta ? a.rows : a.cols;
+  // op(A)'s rows r0.. are A's rows r0.. or, transposed, A's columns r0..
+  const ConstMap<T> am(ta ? a.data + r0 : a.data + r0 * a.stride, ta ? depth : rows, ta ? rows : depth,
+                       Eigen::OuterStride<>(a.stride));
   const ConstMap<T> bm(b.data, b.rows, b.cols, Eigen::OuterStride<>(b.stride));
-  Map<T> cm(c.data, c.rows, c.cols, Eigen::OuterStride<>(c.stride));
+  Map<T> cm(c.data + r0 * c.stride, rows, c.cols, Eigen::OuterStride<>(c.stride));
   if (!accumulate && bias != nullptr && bias_stride == 0)
     cm.rowwise() = Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(bias, c.cols);
   else if (!accumulate && bias != nullptr)
-    cm = ConstMap<T>(bias, c.rows, c.cols, Eigen::OuterStride<>(bias_stride));
+    cm = ConstMap<T>(bias + r0 * bias_stride, rows, c.cols, Eigen::OuterStride<>(bias_stride));
   else if (!accumulate)
     cm.setZero();
-  const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
   if (!ta && !tb) cm.noalias() += am * bm;
   else if (ta && !tb) cm.noalias() += am.transpose() * bm;
   else if (!ta && tb) cm.noalias() += am * bm.transpose();
   else cm.noalias() += am.transpose() * bm.transpose();
   if (epilogue == Epilogue::kElu) cm = cm.unaryExpr(EluFunctor<T>{});
+}
+
+// Eigen's kernels sum an entry of C in an order that depends on where its row falls
+// in the block they are given (some row groups keep extra accumulators), so C is cut
+// into fixed blocks of kEigenRowBlock rows whatever the thread count, and threads
+// take whole blocks: every entry is summed the same way by one or by two threads.
+constexpr Eigen::Index kEigenRowBlock = 128;
+constexpr double kEigenMinParallelMacs = double(1 << 22);
+
+template <class T>
+void eigen_gemm(MatrixView<const T> a, Op op_a, MatrixView<const T> b, Op op_b, MatrixView<T> c, bool accumulate,
+                const T* bias, Eigen::Index bias_stride, Epilogue epilogue) {
+  const Eigen::Index m = c.rows;
+  const int blocks = static_cast<int>((m + kEigenRowBlock - 1) / kEigenRowBlock);
+  const double macs = double(m) * double(c.cols) * double(op_a == Op::kNone ? a.cols : a.rows);
+  const int threads = omp_in_parallel() || macs < kEigenMinParallelMacs ? 1 : std::min(ho2::num_threads(), blocks);
+  parallel_items(blocks, threads, [&](int block, int) {
+    const Eigen::Index r0 = block * kEigenRowBlock;
+    eigen_gemm_rows(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue, r0,
+                    std::min(kEigenRowBlock, m - r0));
+  });
 }
 
 #if defined(__AVX512F__)
@@ -127,8 +155,8 @@ void pack_a(MatrixView<const float> a, Op op, Eigen::Index row, int rows, Eigen:
 // How a product's m rows are cut into strips: `twelves` strips of kMr rows, then
 // `tail` strips of `tail_height` rows, the last one partial where m asks. A remainder
 // of 1-8 rows goes to kMrTail-row strips (1-4 rows: the last 12-row strip and the
-// remainder as two), whose kernel costs two thirds of the 12-row one: a 256-row
-// product was 12 x 21 rows and a 4-row strip at the price of a full one (5% of it).
+// remainder as two), whose kernel costs two thirds of the 12-row one: as a partial
+// 12-row strip, the 4 rows left of a 256-row product would cost a full strip (5% of it).
 // A remainder of 9-11 rows stays one partial 12-row strip.
 struct StripPlan {
   int twelves = 0, tail = 0, tail_height = kMrTail;
@@ -317,8 +345,8 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
   const int strips = plan.count();
   // An untransposed B whose columns fill whole panels is read in place, row k of a
   // panel at b + k * stride: the kernel streams it from cache all the same, and
-  // packing it was 2.5% of a learner step, stores into a buffer that the step's
-  // activations had pushed out of L2 in between.
+  // packing it would cost 2.5% of a learner step, stores into a buffer that the
+  // step's activations push out of L2 in between.
   const bool direct_b = op_b == Op::kNone && n % kNr == 0;
   // Packed panels start on a cache line: the kernel's two vector loads per step must
   // not straddle lines (std::vector guarantees only 16-byte alignment).
@@ -332,7 +360,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
     bp = buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
   }
   const double macs = double(m) * double(n) * double(depth_total);
-  const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : std::min(Eigen::nbThreads(), strips);
+  const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : std::min(ho2::num_threads(), strips);
   for (Eigen::Index depth = 0; depth < depth_total; depth += kKc) {
     const int kc = int(std::min<Eigen::Index>(kKc, depth_total - depth));
     const Start start = accumulate || depth > 0 ? Start::kAdd : bias != nullptr ? Start::kBias : Start::kStore;
@@ -354,7 +382,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
         const int height = plan.height(s);
         const int rows = int(std::min<Eigen::Index>(height, m - row));
         // A whole strip of an untransposed A is read in place, its twelve rows
-        // streamed by the kernel's broadcasts (3% faster than packing it, which was
+        // streamed by the kernel's broadcasts (3% faster than packing it, which costs
         // 9 us of a 512 x 256 x 256 product), unless its rows are a multiple of
         // 4 KiB apart: then all twelve fall in the same L1 sets and evict each other.
         const bool direct_a = op_a == Op::kNone && rows == height && a.stride % kSetPeriod != 0;
@@ -419,6 +447,14 @@ void row_dot_from(MatrixView<const T> c, const RowDot<T>& dot) {
 
 }  // namespace
 
+const char* gemm_kernels() {
+#if defined(__AVX512F__)
+  return "avx512";
+#else
+  return "eigen";
+#endif
+}
+
 template <class T>
 void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identity_t<MatrixView<const T>> b, Op op_b,
           MatrixView<T> c, bool accumulate, const T* bias, Epilogue epilogue, Eigen::Index bias_stride,
@@ -433,7 +469,7 @@ void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identi
   if constexpr (std::is_same_v<T, float>) {
     const double macs = double(m) * double(n) * double(depth);
     if (depth > 0 && n < 16) {
-      const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : Eigen::nbThreads();
+      const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : ho2::num_threads();
       narrow_gemm(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue, threads);
       if (row_dot != nullptr) row_dot_from<T>(c, *row_dot);
       return;

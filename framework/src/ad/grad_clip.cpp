@@ -7,7 +7,7 @@
 namespace ho2 {
 
 // Squares are summed in T over blocks of 1024 entries, which Eigen vectorises (a
-// float-to-double cast per entry did not: 1.3% of a learner step, now 0.1%), and the
+// float-to-double cast per entry does not: 1.3% of a learner step against 0.1%), and the
 // block sums in double; a float block's sum is within 1024 * 2^-24 = 6e-5 of exact
 // (relative), far below what a clipping threshold resolves.
 template <class T>

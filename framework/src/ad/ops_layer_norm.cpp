@@ -1,5 +1,5 @@
 // Fused per-row layer norm, alone or followed by tanh (the torsos' first layer,
-// seed Table 3). One node instead of five (six) keeps the (R x C) passes over a
+// HO2 paper, Table 3). One node instead of five (six) keeps the (R x C) passes over a
 // large batch to one forward and two backward.
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"

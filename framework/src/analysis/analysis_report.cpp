@@ -243,7 +243,7 @@ std::string report_markdown(const AnalysisReport& r) {
   md << "# Option analysis: " << r.run << "\n\n"
      << "Checkpoint `" << r.checkpoint << "` (" << r.env_steps << " env steps), policy `" << r.policy << "`, inference `"
      << r.inference << "`, seed " << r.seed << "; " << r.episodes_per_task << " evaluation episodes per task, "
-     << a.episodes << " episodes, " << a.steps << " steps. Columns as in the seed's Table 2: entropy of the option "
+     << a.episodes << " episodes, " << a.steps << " steps. Columns as in the HO2 paper's Table 2: entropy of the option "
      << "histogram (nats), switch rate, silhouette score of the option labels in each space.\n\n"
      << comparison_markdown(compare_reports({r})) << "\n"
      << "| Option | Steps | Fraction |\n|---|---|---|\n";

@@ -22,9 +22,9 @@ constexpr SettingSpec kRunner[] = {
     {"learner_steps_per_env_step", SettingType::Float, "0.125", 0, 1000,
      "learner steps per environment step (the replay ratio)", nullptr},
     {"min_replay", SettingType::Int, "1000", 1, 1e9, "transitions in replay before learning starts", nullptr},
-    {"replay_capacity", SettingType::Int, "2000000", 1, 1e9, "replay capacity in transitions (seed Table 3: 2e6)", nullptr},
-    {"segment_length", SettingType::Int, "8", 1, 1000, "steps per replayed segment (seed Table 3: 8)", nullptr},
-    {"batch_size", SettingType::Int, "256", 1, 1e6, "segments per learner step (seed Table 3: 256)", nullptr},
+    {"replay_capacity", SettingType::Int, "2000000", 1, 1e9, "replay capacity in transitions (HO2 paper, Table 3: 2e6)", nullptr},
+    {"segment_length", SettingType::Int, "8", 1, 1000, "steps per replayed segment (HO2 paper, Table 3: 8)", nullptr},
+    {"batch_size", SettingType::Int, "256", 1, 1e6, "segments per learner step (HO2 paper, Table 3: 256)", nullptr},
     {"policy_refresh", SettingType::Int, "100", 1, 1e9, "actor steps between copies of the learner's policy", nullptr},
     {"task_schedule", SettingType::String, "\"uniform\"", 0, 0,
      "how an actor picks the task of an episode: uniform over tasks, or round_robin", "uniform|round_robin"},
@@ -41,7 +41,7 @@ constexpr SettingSpec kRunner[] = {
      "the simulator's tasks this run trains and evaluates on, by name (empty: all); the rest are hidden", nullptr},
 };
 
-// Sequential transfer (seed B.3): a new run starts from an earlier run's parameters.
+// Sequential transfer (HO2 paper, appendix B.3): a new run starts from an earlier run's parameters.
 constexpr SettingSpec kTransfer[] = {
     {"from", SettingType::String, "\"\"", 0, 0,
      "run folder (its newest checkpoint) or checkpoint file to take parameters from; empty: no transfer", nullptr},

@@ -5,6 +5,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "ho2/ad/modules.hpp"
 #include "ho2/ad/serialization.hpp"
@@ -161,16 +162,27 @@ bool same(const Metrics& a, const Metrics& b) {
   return true;
 }
 
-std::string check_metrics(const Metrics& m) {
-  constexpr std::size_t count = std::size(kOptimizerMetricNames);
-  if (m.size() != count)
-    return "returned " + std::to_string(m.size()) + " metrics, expected " + std::to_string(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    if (m[i].first != kOptimizerMetricNames[i])
-      return "metric " + std::to_string(i) + " is '" + m[i].first + "', expected '" + kOptimizerMetricNames[i] + "'";
-    if (!std::isfinite(m[i].second)) return "metric '" + m[i].first + "' is not finite";
-  }
+// A metrics.csv column name: lowercase letters, digits and underscores, starting
+// with a letter.
+bool valid_column_name(const std::string& name) {
+  if (name.empty() || name.front() < 'a' || name.front() > 'z') return false;
+  return std::all_of(name.begin(), name.end(),
+                     [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
+}
+
+// "" when `m` has exactly the declared names in the declared order.
+std::string check_names(const Metrics& m, const std::vector<MetricInfo>& declared) {
+  if (m.size() != declared.size())
+    return "returned " + std::to_string(m.size()) + " metrics, metric_info() declares " + std::to_string(declared.size());
+  for (std::size_t i = 0; i < m.size(); ++i)
+    if (m[i].first != declared[i].name)
+      return "metric " + std::to_string(i) + " is '" + m[i].first + "', declared '" + declared[i].name + "'";
   return {};
+}
+
+// The batches every metrics check steps through, in order.
+std::vector<const SegmentBatch*> metric_steps(const SegmentBatch& first, const SegmentBatch& second) {
+  return {&first, &second, &first, &second};
 }
 
 }  // namespace
@@ -183,10 +195,56 @@ ConformanceReport check_optimizer(const std::function<PluginPtr<Optimizer>(const
   const SegmentBatch first = conformance_batch(env, options, options.seed + 10);
   const SegmentBatch second = conformance_batch(env, options, options.seed + 11);
 
-  report.checks.push_back(run_check("metrics", [&] {
+  report.checks.push_back(run_check("metrics_declared", [&]() -> std::string {
     Learner l(make, options);
-    const std::string a = check_metrics(l.optimizer->step(first));
-    return a.empty() ? check_metrics(l.optimizer->step(second)) : a;
+    return l.optimizer->metric_info().empty() ? "metric_info() declares no metric" : "";
+  }));
+
+  report.checks.push_back(run_check("metric_names_unique", [&]() -> std::string {
+    Learner l(make, options);
+    const std::vector<MetricInfo> declared = l.optimizer->metric_info();
+    for (std::size_t i = 0; i < declared.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (declared[i].name == declared[j].name)
+          return "'" + declared[i].name + "' is declared twice (metrics " + std::to_string(j) + " and " +
+                 std::to_string(i) + ")";
+    return "";
+  }));
+
+  report.checks.push_back(run_check("metric_names_valid", [&]() -> std::string {
+    Learner l(make, options);
+    for (const MetricInfo& info : l.optimizer->metric_info()) {
+      if (!valid_column_name(info.name))
+        return "'" + info.name + "' is no column name (lowercase letters, digits, underscores; a letter first)";
+      if (info.meaning.empty()) return "'" + info.name + "' has no meaning";
+    }
+    return "";
+  }));
+
+  report.checks.push_back(run_check("metrics_match_declaration", [&]() -> std::string {
+    Learner l(make, options);
+    const std::vector<MetricInfo> declared = l.optimizer->metric_info();
+    int step = 0;
+    for (const SegmentBatch* batch : metric_steps(first, second)) {
+      ++step;
+      if (const std::string problem = check_names(l.optimizer->step(*batch), declared); !problem.empty())
+        return "step " + std::to_string(step) + ": " + problem;
+    }
+    const std::vector<MetricInfo> after = l.optimizer->metric_info();
+    const bool unchanged = std::equal(declared.begin(), declared.end(), after.begin(), after.end(),
+                                      [](const MetricInfo& a, const MetricInfo& b) { return a.name == b.name; });
+    return unchanged ? "" : "metric_info() changed after " + std::to_string(step) + " steps";
+  }));
+
+  report.checks.push_back(run_check("metrics_finite", [&]() -> std::string {
+    Learner l(make, options);
+    int step = 0;
+    for (const SegmentBatch* batch : metric_steps(first, second)) {
+      ++step;
+      for (const auto& [name, value] : l.optimizer->step(*batch))
+        if (!std::isfinite(value)) return "step " + std::to_string(step) + ": metric '" + name + "' is not finite";
+    }
+    return "";
   }));
 
   report.checks.push_back(run_check("policy_changes", [&]() -> std::string {

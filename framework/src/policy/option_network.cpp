@@ -60,7 +60,7 @@ OptionNetwork<T>::OptionNetwork(BasicParameterSet<T>& params, const OptionNetwor
   options_torso_ = add_torso(group_columns(env, config.option_groups, "option"), rng);
   const int in = torso_width_[options_torso_];
   // Mean biases: option o starts at the centre of the o-th of K equal slices of
-  // [low, high] per action dimension (seed B.1); without spreading, at the centre.
+  // [low, high] per action dimension (HO2 paper, B.1); without spreading, at the centre.
   // With squashed means the bias is the pre-tanh value of that point.
   const bool squash = bounded && config.tanh_mean;
   auto mean_bias = [&](int o, int d) {

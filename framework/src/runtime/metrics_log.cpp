@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -56,6 +58,36 @@ void MetricsLog::write(const std::map<std::string, double>& row) {
   }
   out_ << "\n";
   out_.flush();  // a killed run keeps every row written so far
+}
+
+std::optional<std::size_t> MetricsTable::find(const std::string& column) const {
+  const auto it = std::find(columns.begin(), columns.end(), column);
+  if (it == columns.end()) return std::nullopt;
+  return static_cast<std::size_t>(it - columns.begin());
+}
+
+MetricsTable read_metrics(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  MetricsTable table;
+  std::string line;
+  if (std::getline(in, line)) table.columns = split_csv(line);
+  for (std::size_t row = 2; std::getline(in, line); ++row) {
+    const std::vector<std::string> cells = split_csv(line);
+    if (cells.size() > table.columns.size())
+      throw std::runtime_error(file.string() + ":" + std::to_string(row) + ": more cells than columns");
+    // Trailing empty cells leave no trace in split_csv: they stay NaN.
+    std::vector<double>& values = table.rows.emplace_back(table.columns.size(), std::nan(""));
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (cells[i].empty()) continue;
+      char* end = nullptr;
+      values[i] = std::strtod(cells[i].c_str(), &end);
+      if (*end != '\0')
+        throw std::runtime_error(file.string() + ":" + std::to_string(row) + ": " + table.columns[i] + " is no number: " +
+                                 cells[i]);
+    }
+  }
+  return table;
 }
 
 ProgressLine::ProgressLine() : tty_(isatty(STDOUT_FILENO) == 1) {}

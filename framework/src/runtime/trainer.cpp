@@ -1,5 +1,6 @@
 #include "ho2/runtime/trainer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -12,8 +13,8 @@
 
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/ad/serialization.hpp"
-#include "ho2/conformance.hpp"
 #include "ho2/errors.hpp"
+#include "ho2/plugin_loader.hpp"
 #include "ho2/runtime/actor.hpp"
 #include "ho2/runtime/atomic_file.hpp"
 #include "ho2/runtime/experiment.hpp"
@@ -70,6 +71,8 @@ class Run {
     ctx.inference = inference_.get();
     ctx.seed = Rng(experiment_.seed()).split(0x0971).next();
     optimizer_ = experiment_.make_optimizer(ctx);
+    optimizer_metrics_ = optimizer_->metric_info();
+    const std::vector<std::string> csv_columns = columns();  // before anything is written: throws on a clash
     const int actors = static_cast<int>(runner_.get_int("actors"));
     for (int i = 0; i < actors; ++i) {
       actors_.push_back(std::make_unique<Actor>(experiment_, i, replay_));
@@ -80,7 +83,7 @@ class Run {
     for (auto& a : actors_) a->policy().copy_parameters(published_->parameters());
     std::filesystem::create_directories(dir_ / "checkpoints");
     write_file_atomically(dir_ / "config.toml", config.resolved_toml());
-    metrics_ = std::make_unique<MetricsLog>(dir_ / "metrics.csv", columns(), resume.has_value(),
+    metrics_ = std::make_unique<MetricsLog>(dir_ / "metrics.csv", csv_columns, resume.has_value(),
                                             static_cast<double>(env_steps_));
   }
 
@@ -126,7 +129,18 @@ class Run {
       c.push_back("eval_return_" + t);
       c.push_back("eval_success_" + t);
     }
-    for (const char* m : kOptimizerMetricNames) c.push_back(m);
+    const std::size_t runtime_columns = c.size();
+    for (const MetricInfo& m : optimizer_metrics_) {
+      if (const auto at = std::find(c.begin(), c.end(), m.name); at != c.end()) {
+        const std::string& plugin = experiment_.config().optimizer.plugin;
+        const bool runtime = static_cast<std::size_t>(at - c.begin()) < runtime_columns;
+        const std::string file = experiment_.config().registry->library(PluginKind::Optimizer, plugin).file().string();
+        throw PluginError(file, "optimizer plugin '" + plugin + "' (" + file + ") declares the metric '" + m.name + "' " +
+                              (runtime ? "that is one of the runtime's own metrics.csv columns" : "twice") +
+                              ": every metric needs a column of its own");
+      }
+      c.push_back(m.name);
+    }
     return c;
   }
 
@@ -233,7 +247,10 @@ class Run {
     }
     {
       std::lock_guard lock(stats_mutex_);
-      for (const auto& [k, v] : metric_sums_) row[k] = v / static_cast<double>(std::max<std::int64_t>(1, metric_count_));
+      // Only the declared metrics: an undeclared name cannot overwrite a runtime column.
+      for (const MetricInfo& m : optimizer_metrics_)
+        if (const auto it = metric_sums_.find(m.name); it != metric_sums_.end())
+          row[m.name] = it->second / static_cast<double>(std::max<std::int64_t>(1, metric_count_));
       metric_sums_.clear();
       metric_count_ = 0;
     }
@@ -451,6 +468,7 @@ class Run {
   PluginPtr<PolicyHead> policy_, target_policy_, published_;
   PluginPtr<InferenceEngine> inference_;
   PluginPtr<Optimizer> optimizer_;
+  std::vector<MetricInfo> optimizer_metrics_;  // its metric_info(): the last columns of metrics.csv
   std::vector<std::unique_ptr<Actor>> actors_;
   std::vector<std::unique_ptr<std::mutex>> actor_mutexes_;  // one per actor: its step vs. stats and checkpoints
   Evaluator evaluator_;

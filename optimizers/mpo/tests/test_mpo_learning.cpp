@@ -1,7 +1,7 @@
 // MpoOptimizer as a learner: on a two-task contextual bandit (one-step segments
 // that terminate, so Q(s, a) is the reward itself) the E-step and M-step together
 // must move the policy's mean onto each task's best action. This isolates the
-// policy improvement of seed C.1/C.2 from the runtime and from bootstrapping.
+// policy improvement of HO2 paper C.1/C.2 from the runtime and from bootstrapping.
 #include <doctest/doctest.h>
 
 #include <array>

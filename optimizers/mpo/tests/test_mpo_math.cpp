@@ -1,4 +1,4 @@
-// The MPO algebra in double: temperature dual (seed Eq. 15), E-step weights, the
+// The MPO algebra in double: temperature dual (HO2 paper, Eq. 15), E-step weights, the
 // trust-region KLs of Eq. 16 and the sampled log-likelihood of C.2.
 #include <doctest/doctest.h>
 

@@ -160,9 +160,20 @@ TEST_CASE("template optimizer: behaviour cloning moves the mean to the replayed 
   // 0.013 of it from step 75 to 300; at 0.05 Adam's steps kept it jittering by up to 0.07.
   TemplateOptimizer opt(defaults(kTemplateOptimizerSettings, "optimizer", {"learning_rate=0.01"}), context);
   const SegmentBatch batch = bc_batch(env, 4, 0.5f);
-  const double first_loss = opt.step(batch)[1].second;
+  // Its own metrics, in declared order: the loss first, then the weights' ESS (all 4
+  // steps weigh the same: ESS 4) and the gradient norm.
+  const std::vector<MetricInfo> declared = opt.metric_info();
+  REQUIRE(declared.size() == 3);
+  CHECK(declared[0].name == "weighted_nll");
+  CHECK(declared[1].name == "weight_ess");
+  CHECK(declared[2].name == "grad_norm");
+  const Metrics first = opt.step(batch);
+  REQUIRE(first.size() == 3);
+  CHECK(first[1].second == doctest::Approx(4.0));
+  CHECK(first[2].second > 0.0);
+  const double first_loss = first[0].second;
   double loss = first_loss;
-  for (int i = 0; i < 200; ++i) loss = opt.step(batch)[1].second;
+  for (int i = 0; i < 200; ++i) loss = opt.step(batch)[0].second;
   CHECK(loss < first_loss);
   Tape tape;
   const std::array<int, 1> task = {0};
@@ -178,6 +189,14 @@ TEST_CASE("template optimizer: behaviour cloning moves the mean to the replayed 
   resumed.load(state);
   std::stringstream empty;
   CHECK_THROWS_AS(resumed.load(empty), SerializationError);
+
+  // One step far better than the others takes nearly all the weight: ESS near 1.
+  SegmentBatch skewed = bc_batch(env, 4, 0.5f);
+  skewed.rewards(3, 0) = 10.f;
+  const Metrics m = resumed.step(skewed);
+  CHECK(m[1].first == "weight_ess");
+  CHECK(m[1].second > 1.0);
+  CHECK(m[1].second < 1.01);
 }
 
 }  // namespace ho2

@@ -1,4 +1,4 @@
-// The bullet plugin's EnvSpec: sizes per seed Table 9 and the same groups, offsets,
+// The bullet plugin's EnvSpec: sizes per HO2 paper Table 9 and the same groups, offsets,
 // action sizes and bounds, task names, control step and time limit as the MuJoCo
 // plugin's goto_targets (numbers from simulators/mujoco/README.md, hard-coded: the
 // tests never link the MuJoCo plugin).
@@ -25,7 +25,7 @@ constexpr ExpectedSpec kExpected[] = {
 
 }  // namespace
 
-TEST_CASE("bullet: spec matches seed Table 9 and the MuJoCo plugin's goto_targets") {
+TEST_CASE("bullet: spec matches paper Table 9 and the MuJoCo plugin's goto_targets") {
   for (const auto& e : kExpected) {
     const std::string body_name = bullet_test::name_of(e.body);
     CAPTURE(body_name);

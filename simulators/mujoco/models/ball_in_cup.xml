@@ -1,10 +1,10 @@
-<!-- Ball-in-cup, written for HO2 after the seed's Sawyer setup (B.2, Tables 7-8): a
+<!-- Ball-in-cup, written for HO2 after the HO2 paper's Sawyer setup (appendix B.2, Tables 7-8): a
      7-joint arm on a pedestal with a cup on its wrist flange and a ball on a string
      tied to a bearing between flange and cup.
 
      Arm: the Sawyer joint order (1 base yaw, 2 shoulder pitch, 3 upper-arm roll,
      4 elbow pitch, 5 forearm roll, 6 wrist pitch, 7 flange roll) with Sawyer-like link
-     lengths and masses. Only joints 1, 2, 6 and 7 are actuated in the seed; joints 3, 4
+     lengths and masses. Only joints 1, 2, 6 and 7 are actuated in the paper; joints 3, 4
      and 5 are held fixed at zero, so here they are rigid connections (the task reports
      0 for them). Zero pose: upper arm and forearm straight along +x; the home pose
      (set by the task) turns the wrist by -pi/2 so the cup opens upwards.
@@ -15,12 +15,12 @@
      keeps the stiff servos stable at the 2 ms timestep; 25 steps make one 20 Hz
      control step.
 
-     Cup (seed: radius 11 cm, height 17 cm): a floor disc and 16 wall boxes around an
+     Cup (paper: radius 11 cm, height 17 cm): a floor disc and 16 wall boxes around an
      inner radius of 0.11 m, 0.17 m high. Frame "cup_frame": origin at the centre of the
      cup's inner bottom, z along the cup's axis, out of the opening.
-     Ball: 4.9 cm diameter (radius 0.0245 m), 50 g (the seed gives no mass), on a free
+     Ball: 4.9 cm diameter (radius 0.0245 m), 50 g (the paper gives no mass), on a free
      joint. String: a spatial tendon from the bearing to the ball's centre, limited to
-     the seed's 46.5 cm; it is slack below that length and passes through geoms (it
+     the paper's 46.5 cm; it is slack below that length and passes through geoms (it
      does not wrap around the rim).
 
      Collision groups: arm and cup (contype 1, conaffinity 0) never touch each other,

@@ -1,4 +1,4 @@
-<!-- Ant body of goto_targets (seed B.4, Table 9: proprio 41, action 8): the
+<!-- Ant body of goto_targets (HO2 paper, B.4, Table 9: proprio 41, action 8): the
      Gym ant's geometry (sphere torso, four capsule legs at 45 degrees, a hip yaw
      and an ankle pitch joint per leg, motors with gear 150). Legs are fl (+x +y),
      fr (+x -y), bl (-x +y), br (-x -y); each pitch axis is z x (leg direction), so

@@ -1,4 +1,4 @@
-<!-- Ball body of goto_targets (seed B.4, Table 9: proprio 16, action 2). A torso
+<!-- Ball body of goto_targets (HO2 paper, B.4, Table 9: proprio 16, action 2). A torso
      that slides in x, y, z and yaws ("steer") carries a sphere that spins about
      the torso's y axis ("roll"); friction with the floor turns the spin into
      rolling along the torso's heading (+x). Actions: [steer torque, roll torque].

@@ -1,4 +1,4 @@
-<!-- Quadruped body of goto_targets (seed B.4, Table 9: proprio 57, action 12):
+<!-- Quadruped body of goto_targets (HO2 paper, B.4, Table 9: proprio 57, action 12):
      the ant's torso and leg layout with three joints per leg (hip yaw, hip pitch,
      knee pitch), motors with gear 150. Legs are fl (+x +y), fr (+x -y), bl (-x +y),
      br (-x -y); each pitch axis is z x (leg direction), so a positive angle lowers

@@ -1,4 +1,4 @@
-<!-- The room of goto_targets (seed B.4), included into each body's worldbody.
+<!-- The room of goto_targets (HO2 paper, B.4), included into each body's worldbody.
      Walls and targets are mocap bodies: their poses live in mjData, so each
      instance places them for its own room_half_size and layout at reset. The wall
      boxes are 100 m long (the largest allowed room) and only their placement sets

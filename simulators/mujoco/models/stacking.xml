@@ -1,5 +1,5 @@
 <!--
-  Stacking (seed B.2): a two-finger parallel gripper over a 20 x 20 cm basket with
+  Stacking (HO2 paper, appendix B.2): a two-finger parallel gripper over a 20 x 20 cm basket with
   three 5 cm cubes (red, green, yellow). The Sawyer arm is replaced by a gantry:
   slide joints x/y/z and a wrist hinge about z, each driven by a velocity servo,
   carry the hand. The gantry's slides are aligned with the world axes, so their

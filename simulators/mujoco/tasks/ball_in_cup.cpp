@@ -18,7 +18,7 @@ constexpr std::array<double, kBallInCupActuated> kHomePose = {0.0, 0.0, -std::nu
 // actuated joints, with the ball hanging at rest on the taut string.
 constexpr double kHomeNoise = 0.05;
 constexpr int kFrameSkip = 25;  // 25 x 2 ms: Table 7's 20 Hz control
-constexpr int kEpisodeSteps = 600;  // seed B.2: "Episode lengths are up to 600 steps"
+constexpr int kEpisodeSteps = 600;  // HO2 paper, B.2: "Episode lengths are up to 600 steps"
 constexpr double kSuccessReward = 0.95;
 
 int require_id(const mjModel& m, mjtObj type, const char* name) {

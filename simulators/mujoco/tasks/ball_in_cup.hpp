@@ -1,5 +1,5 @@
 #pragma once
-// ball_in_cup (seed B.2, Tables 7-8): a 7-joint arm swings a ball on a 46.5 cm string
+// ball_in_cup (HO2 paper, appendix B.2, Tables 7-8): a 7-joint arm swings a ball on a 46.5 cm string
 // into the cup on its wrist (model ../models/ball_in_cup.xml).
 //
 // Actions (Table 7): joint velocity commands for joints 1, 2, 6 and 7 in [-2, 2]

@@ -1,5 +1,5 @@
 #pragma once
-// The five ball-in-cup rewards of the seed (B.2, after Table 8), as plain functions
+// The five ball-in-cup rewards of the HO2 paper (appendix B.2, after Table 8), as plain functions
 // of B, the ball's centre in the cup's frame (metres; origin at the centre of the
 // cup's bottom, z along the cup's axis out of the opening). The task computes B by
 // forward kinematics every step; these functions are tested against hand-computed
@@ -11,8 +11,8 @@ namespace ho2::mujoco {
 
 using CupFramePoint = std::array<double, 3>;  // B = (B_x, B_y, B_z)
 
-inline constexpr double kCupRadius = 0.11;         // seed: "a radius of 11cm"
-inline constexpr double kCupHeight = 0.17;         // seed: "height of 17cm"
+inline constexpr double kCupRadius = 0.11;         // paper: "a radius of 11cm"
+inline constexpr double kCupHeight = 0.17;         // paper: "height of 17cm"
 inline constexpr double kBallNearMaxHeight = 0.3;  // BALL_NEAR_MAX threshold
 inline constexpr double kNearRimDistance = 0.5;    // BALL_NEAR_RIM: 0.95 loss at this distance
 

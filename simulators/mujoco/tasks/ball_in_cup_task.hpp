@@ -13,7 +13,7 @@ inline constexpr int kBallInCupArmJoints = 7;
 inline constexpr int kBallInCupActuated = 4;
 // Arm joint (0-based) each action entry drives: joints 1, 2, 6 and 7 of Table 7.
 inline constexpr std::array<int, kBallInCupActuated> kBallInCupActuatedSlots = {0, 1, 5, 6};
-inline constexpr double kStringLength = 0.465;  // seed: "a string of 46.5cm length"
+inline constexpr double kStringLength = 0.465;  // HO2 paper, B.2: "a string of 46.5cm length"
 
 class BallInCupTask final : public MujocoTask {
  public:

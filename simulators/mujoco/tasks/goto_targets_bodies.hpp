@@ -1,7 +1,7 @@
 #pragma once
 // The three goto_targets bodies: model file, how the root is placed at spawn, the
 // points that count as "part of the body" for reaching a target, and the proprio
-// layout as a list of sensor slices (seed B.4: "body height, position of the
+// layout as a list of sensor slices (HO2 paper, B.4: "body height, position of the
 // end-effectors, the positions and velocities of its joints and sensor readings
 // from an accelerometer, gyroscope and velocimeter attached to its torso";
 // sizes from Table 9). README "goto_targets observation layout" lists every slot.

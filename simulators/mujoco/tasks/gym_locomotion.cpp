@@ -51,7 +51,8 @@ class GymLocomotionTask final : public MujocoTask {
                               .frame_skip = traits.frame_skip,
                               .max_episode_steps = kGymTimeLimit}),
         traits_(traits),
-        contact_forces_(traits.body == GymBody::Ant && settings.get_bool("contact_forces")) {
+        contact_forces_(traits.body == GymBody::Ant && settings.get_bool("contact_forces")),
+        velocity_scale_(settings.get_float("velocity_scale")) {
     const mjModel& m = model();
     if (m.nq - traits_.unobserved_qpos + m.nv != traits_.observation_size)
       throw std::runtime_error(std::string("mujoco: model ") + traits_.model_file + " does not have the " +
@@ -92,9 +93,9 @@ class GymLocomotionTask final : public MujocoTask {
     for (int i = traits_.unobserved_qpos; i < m.nq; ++i) *out++ = static_cast<float>(d.qpos[i]);
     for (int i = 0; i < m.nv; ++i) {
       const double v = d.qvel[i];
-      *out++ = static_cast<float>(traits_.velocity_clip > 0.0
-                                      ? std::clamp(v, -traits_.velocity_clip, traits_.velocity_clip)
-                                      : v);
+      const double clipped =
+          traits_.velocity_clip > 0.0 ? std::clamp(v, -traits_.velocity_clip, traits_.velocity_clip) : v;
+      *out++ = static_cast<float>(velocity_scale_ * clipped);
     }
     if (contact_forces_)
       for (int i = 0; i < 6 * m.nbody; ++i) *out++ = static_cast<float>(clipped_contact_force(d.cfrc_ext[i]));
@@ -128,6 +129,7 @@ class GymLocomotionTask final : public MujocoTask {
 
   const GymBodyTraits& traits_;
   bool contact_forces_;
+  double velocity_scale_;
   double x_before_ = 0.0;
 };
 

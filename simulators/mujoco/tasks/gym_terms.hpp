@@ -1,6 +1,6 @@
 #pragma once
 // The reward and termination terms of the Gym MuJoCo locomotion tasks, as
-// Gymnasium's v4 environments compute them (the notes' gym table). Plain functions
+// Gymnasium's v4 environments compute them (docs/algorithm.md, "Gym tasks"). Plain functions
 // of the physics state, so they are tested against hand-computed values.
 //
 // Every task's reward per control step is

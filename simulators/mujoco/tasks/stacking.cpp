@@ -26,7 +26,7 @@ constexpr double kFingerTravel = 0.0415;
 // still squeezes with the full grip force.
 constexpr double kFingerWindup = 90.0;
 
-// Virtual walls: the TCP stays in a box above the basket (seed B.2). Its floor keeps
+// Virtual walls: the TCP stays in a box above the basket (HO2 paper, B.2). Its floor keeps
 // the pads 1 mm above the basket floor; the wrist turns at most this far either way.
 constexpr std::array<double, 3> kWallLow = {-0.10, -0.10, 0.023};
 constexpr std::array<double, 3> kWallHigh = {0.10, 0.10, 0.25};

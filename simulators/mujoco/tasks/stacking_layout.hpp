@@ -1,6 +1,6 @@
 #pragma once
-// Where the cubes start: random, non-overlapping poses inside the basket (seed B.2:
-// the cubes are placed at random in the 20 x 20 cm basket at every episode start).
+// Where the cubes start: random, non-overlapping poses inside the basket (HO2 paper,
+// B.2: three 5 cm cubes in a 20 x 20 cm basket), drawn anew at every episode start.
 #include <array>
 #include <span>
 

@@ -5,7 +5,7 @@
 namespace ho2::mujoco {
 namespace {
 
-// d(A, B) = B - A, the seed's distance convention (see the header).
+// d(A, B) = B - A, the HO2 paper's distance convention (see the header).
 Vec3d difference(const Vec3d& a, const Vec3d& b) { return {b[0] - a[0], b[1] - a[1], b[2] - a[2]}; }
 
 double norm(const Vec3d& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }

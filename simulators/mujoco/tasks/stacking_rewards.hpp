@@ -1,9 +1,9 @@
 #pragma once
-// The stacking rewards of the seed (B.2): the shaping primitives stol, slin and btol
+// The stacking rewards of the HO2 paper (appendix B.2): the shaping primitives stol, slin and btol
 // (Eq. 10-12) and the seven named rewards built from them. Plain functions of the
 // scene geometry, so they are tested against hand-computed values without physics.
 //
-// Distances follow the seed's convention d(A, B) = B - A: with it,
+// Distances follow the paper's convention d(A, B) = B - A: with it,
 // d(G, Y) + [0, 0, 0.05] vanishes when the green cube sits 5 cm above the yellow one,
 // and d_z(TCP, G) + 0.10 vanishes when the TCP is 10 cm above the green cube.
 #include <array>

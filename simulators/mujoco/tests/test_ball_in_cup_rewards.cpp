@@ -1,4 +1,4 @@
-// The five ball-in-cup rewards (seed B.2) against hand-computed values, with each
+// The five ball-in-cup rewards (HO2 paper, B.2) against hand-computed values, with each
 // branch's edge: strict inequalities at B_z = 0, 0.17, 0.3 and at ||B_xy|| = 0.11.
 // Reference numbers: k = atanh(sqrt(0.95)) / 0.5 = 4.35654442060175, so BALL_NEAR_RIM
 // at distance d from (0, 0, 0.17) is 1 - tanh^2(k d): d = 0.17 -> 0.6037107288791563,

@@ -18,11 +18,12 @@
 
 namespace {
 
-ho2::Settings gym_settings(const std::string& task, bool contact_forces = false) {
+ho2::Settings gym_settings(const std::string& task, bool contact_forces = false, double velocity_scale = 1.0) {
   ho2::Settings s("simulator");
   s.set("task", task);
   s.set("model_dir", std::string(""));
   s.set("contact_forces", contact_forces);
+  s.set("velocity_scale", velocity_scale);
   return s;
 }
 
@@ -222,4 +223,29 @@ TEST_CASE("gym tasks reject wrong-sized actions and step after the episode ended
   REQUIRE(first.last.terminated);
   const Rollout second = run_episode(*sim, 3, 1000, 0.0f);
   CHECK(second.observations == first.observations);
+}
+
+TEST_CASE("velocity_scale multiplies the observed velocities and nothing else") {
+  // The first nq - unobserved entries are positions, the next nv velocities.
+  struct Case {
+    const char* task;
+    int positions;
+  };
+  for (const Case& c : {Case{"hopper", 5}, Case{"halfcheetah", 8}, Case{"ant", 13}}) {
+    CAPTURE(c.task);
+    const auto plain = ho2::mujoco::make_task(gym_settings(c.task));
+    const auto scaled = ho2::mujoco::make_task(gym_settings(c.task, false, 0.25));
+    const Rollout a = run_episode(*plain, 3, 50, 0.8f);
+    const Rollout b = run_episode(*scaled, 3, 50, 0.8f);
+    REQUIRE(a.steps == b.steps);
+    CHECK(a.rewards == b.rewards);
+    bool moved = false;
+    for (std::size_t t = 0; t < a.observations.size(); ++t)
+      for (std::size_t i = 0; i < a.observations[t].size(); ++i) {
+        const float expected = static_cast<int>(i) < c.positions ? a.observations[t][i] : 0.25f * a.observations[t][i];
+        CHECK(b.observations[t][i] == doctest::Approx(expected).epsilon(1e-6));
+        moved = moved || (static_cast<int>(i) >= c.positions && std::abs(a.observations[t][i]) > 0.1f);
+      }
+    CHECK(moved);
+  }
 }

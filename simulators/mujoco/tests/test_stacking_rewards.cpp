@@ -1,4 +1,4 @@
-// The stacking reward primitives (seed Eq. 10-12) and the seven named rewards against
+// The stacking reward primitives (HO2 paper, Eq. 10-12) and the seven named rewards against
 // hand-computed values. Reference numbers: atanh(sqrt(0.95)) = 2.178272210300875, so
 // stol at |v| = r/2 is 1 - tanh^2(1.0891361...) = 0.3654879952631138 and at |v| = r
 // exactly 1 - 0.95 = 0.05.

@@ -99,7 +99,7 @@ TEST_CASE("goto reward: +60 per reached target, every task, active one reports s
   CHECK(rewards[0] == 0.0f);
   CHECK(ho2::write_goto_rewards(layout, 0.2, std::span(&at_target1, 1), 1, rewards));
 
-  // Any of several body points counts ("part of its body", seed B.4).
+  // Any of several body points counts ("part of its body", HO2 paper, B.4).
   const ho2::PlanarPoint feet[] = {{0.5, 0.5}, {0.05, 1.1}, {0.1, -0.1}};
   CHECK(ho2::write_goto_rewards(layout, 0.2, feet, 2, rewards));
   CHECK(rewards[0] == 60.0f);

@@ -1,8 +1,8 @@
 #pragma once
 // The tape's matrix product: C = op(A) op(B) (+ C), op = identity or transpose, on
 // row-major blocks. Single precision on an AVX-512 build runs a packed register-tile
-// kernel (a 12 x 32 tile of C in 24 vector registers; 190-194 GFLOP/s on 512 x 256 x
-// 256 against 95-135 for Eigen 3.4's 48 x 4 kernel on one core, README "Benchmarks").
+// kernel (a 12 x 32 tile of C in 24 vector registers; 190-203 GFLOP/s on 512 x 256 x
+// 256 against 95-135 for Eigen 3.4's 48 x 4 kernel on one core, docs/benchmarks.md).
 // Outputs narrower than one vector (n < 16) have a kernel of their own that vectorises
 // along the depth or along the rows. Double precision, other CPUs and tiny products go
 // through Eigen. Either way the result does not depend on the thread count: every
@@ -30,6 +30,11 @@ MatrixView<T> view(MatrixT<T>& m) {
   return {m.data(), m.rows(), m.cols(), m.cols()};
 }
 enum class Op { kNone, kTranspose };
+
+// The single-precision kernels of this build: "avx512" (the packed and narrow
+// kernels) or "eigen" (Eigen 3.4's, where the build targets no AVX-512 CPU).
+// `ho2 --version` prints it.
+const char* gemm_kernels();
 
 // What the product's store applies to every finished entry of c.
 enum class Epilogue { kNone, kElu };  // kElu: v for v > 0, exp(v) - 1 otherwise

@@ -1,12 +1,14 @@
 #pragma once
-// Row-block parallelism for the tape's memory-bound kernels. Eigen threads its matrix
-// products itself; elementwise passes over large batches would otherwise stay on one
+// Row-block parallelism for the tape's kernels: the matrix products (ho2/ad/gemm.hpp)
+// and the elementwise passes over large batches, which would otherwise stay on one
 // core and dominate a multi-threaded step.
 #include <Eigen/Core>
 #include <omp.h>
 
 #include <algorithm>
 #include <exception>
+
+#include "ho2/threads.hpp"
 
 namespace ho2::detail {
 
@@ -17,7 +19,7 @@ inline constexpr Eigen::Index kParallelMinEntries = Eigen::Index(1) << 15;
 // the kernel threads (ho2::num_threads()) when rows * cols is large. f must not throw.
 template <class F>
 void parallel_rows(Eigen::Index rows, Eigen::Index cols, F&& f) {
-  const int threads = Eigen::nbThreads();
+  const int threads = ho2::num_threads();
   if (threads <= 1 || rows < 2 || rows * cols < kParallelMinEntries || omp_in_parallel()) {
     f(Eigen::Index(0), rows);
     return;
@@ -35,8 +37,8 @@ void parallel_rows(Eigen::Index rows, Eigen::Index cols, F&& f) {
 // Calls f(item, worker) for every item in [0, count), the items split over
 // `workers` threads (worker in [0, workers): per-worker scratch such as a tape).
 // For independent pieces of work that each are a whole network pass: one fork/join
-// for all of them instead of one per op, and inside, Eigen's products and
-// parallel_rows stay single-threaded (Eigen does not nest inside an OpenMP region).
+// for all of them instead of one per op, and inside, the products and parallel_rows
+// stay single-threaded (they do not nest inside an OpenMP region).
 // The first exception thrown by f is rethrown after every item has run.
 template <class F>
 void parallel_items(int count, int workers, F&& f) {

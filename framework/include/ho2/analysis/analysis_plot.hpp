@@ -1,5 +1,5 @@
 #pragma once
-// The option analysis figure, laid out as the seed's Figure 10: per row the option
+// The option analysis figure, laid out as the HO2 paper's Figure 10: per row the option
 // histogram, then the action, state and task spaces as scatter plots coloured by
 // the option chosen at each step (t-SNE where a space has more than 2 dimensions).
 // One row for a run's analysis.svg; one row per scenario for `--compare`.

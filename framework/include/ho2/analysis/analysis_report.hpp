@@ -1,6 +1,6 @@
 #pragma once
 // One run's analysis with what it was made from, as analysis.json holds it, and
-// the Table 2 layout (seed A.1) that single runs and `--compare` print.
+// the Table 2 layout (HO2 paper, appendix A.1) that single runs and `--compare` print.
 #include <cstdint>
 #include <string>
 #include <vector>

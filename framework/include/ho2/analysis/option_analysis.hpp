@@ -1,5 +1,5 @@
 #pragma once
-// The numbers and projections of one run's option analysis (seed A.1): option
+// The numbers and projections of one run's option analysis (HO2 paper, appendix A.1): option
 // histogram and entropy, switch rate, and for the action, state and task spaces the
 // silhouette score of the option labels and a 2-D view for Figure 10.
 #include <cstdint>
@@ -15,7 +15,7 @@
 namespace ho2 {
 
 struct AnalysisSettings {
-  // Observation groups that carry task information (seed B.4: target locations
+  // Observation groups that carry task information (paper, appendix B.4: target locations
   // and the task index); every other group is the state. When the simulator has
   // none of them, the task space is the one-hot task index.
   std::vector<std::string> task_groups = {"targets", "task"};

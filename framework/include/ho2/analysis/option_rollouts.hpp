@@ -1,6 +1,6 @@
 #pragma once
 // What the option analysis looks at: evaluation episodes of a trained agent with
-// every step's option, action, observation and task recorded (seed A.1: "we
+// every step's option, action, observation and task recorded (HO2 paper, appendix A.1: "we
 // evaluate the trained agent over 100 episodes").
 #include <filesystem>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// How much and how often options are used (seed A.1, Table 2 columns "Option
+// How much and how often options are used (HO2 paper, appendix A.1, Table 2 columns "Option
 // entropy" and "Switch rate").
 #include <cstdint>
 #include <span>

@@ -1,6 +1,6 @@
 #pragma once
-// The silhouette score (Rousseeuw 1987) of option labels in a space: the seed's
-// "cluster score" (A.1, Table 2), a value in [-1, 1], higher when the steps of one
+// The silhouette score (Rousseeuw 1987) of option labels in a space: the HO2
+// paper's "cluster score" (appendix A.1, Table 2), a value in [-1, 1], higher when the steps of one
 // option lie together and apart from the other options' steps.
 #include <optional>
 #include <span>

@@ -1,6 +1,6 @@
 #pragma once
 // Exact t-SNE (van der Maaten and Hinton 2008): the 2-D projection of the action,
-// state and task spaces in the seed's Figure 10. Exact (O(N^2) per iteration) is
+// state and task spaces in the HO2 paper's Figure 10. Exact (O(N^2) per iteration) is
 // fast enough at the few thousand points an analysis plots, and needs no tree.
 #include <cstdint>
 

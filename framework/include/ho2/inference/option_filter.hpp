@@ -1,6 +1,6 @@
 #pragma once
 // The filtered option posterior alpha_t(o) = p(o_t | h_t) over replayed segments
-// (notes: "Inference"), as one fused, differentiable tape op shared by the forward
+// (docs/algorithm.md, "Inference"), as one fused, differentiable tape op shared by the forward
 // and limited-switches engines.
 //
 //   alpha_0(o) = pi_C(o | s_0)
@@ -8,7 +8,7 @@
 //
 // pi_H = (1 - beta) [o == o'] + beta pi_C is a rank-one update of the identity, so
 // the sum costs O(K) per step instead of O(K^2): the mass that stays on o plus
-// pi_C(o) times the total terminating mass. With a switch limit (seed Eq. 17, C.3)
+// pi_C(o) times the total terminating mass. With a switch limit (HO2 paper, Eq. 17, C.3)
 // the latent is (o, n): staying keeps n, a termination (then a pi_C draw, even of the
 // same option) moves n to n + 1, and n > max_switches has probability 0; the result
 // marginalises n. Everything runs in log space with log-sum-exp.
@@ -25,7 +25,7 @@ struct OptionFilterInput {
   int batch = 0;                              // B; rows are time-major, r = t * B + b
   OptionLogits<T> logits;                     // T*B x K each (absent: see OptionLogits)
   std::optional<BasicVar<T>> log_likelihood;  // T*B x K: log pi_L(a_t | s_t, o); absent:
-                                              // no action conditioning (seed A.4)
+                                              // no action conditioning (paper, A.4)
   int max_switches = -1;                      // -1: unlimited; else N_max >= 0 (Eq. 17)
 };
 

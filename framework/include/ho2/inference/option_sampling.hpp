@@ -2,8 +2,8 @@
 // The online option draw shared by the inference engines' act():
 // o_0 ~ pi_C(. | s_0); afterwards the previous option terminates with probability
 // beta(s_t, o_{t-1}) and a terminated option is replaced by a draw from pi_C(. | s_t)
-// (notes: "The option policy"). A termination counts as a switch even when pi_C draws
-// the same option again (seed Eq. 17).
+// (docs/algorithm.md, "The option policy"). A termination counts as a switch even when pi_C draws
+// the same option again (HO2 paper, Eq. 17).
 #include <span>
 
 #include "ho2/inference_engine.hpp"

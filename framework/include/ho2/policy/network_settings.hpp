@@ -1,7 +1,7 @@
 #pragma once
 // The settings the three policy heads share, as constexpr SettingSpec entries each
 // head lists in its own table (names are shared so configs read the same across
-// heads), and the OptionNetworkConfig they resolve to. Defaults: seed Tables 3-4.
+// heads), and the OptionNetworkConfig they resolve to. Defaults: HO2 paper, Tables 3-4.
 #include "ho2/abi.hpp"
 #include "ho2/policy/option_network.hpp"
 #include "ho2/settings.hpp"
@@ -10,24 +10,24 @@ namespace ho2::policy_settings {
 
 inline constexpr SettingSpec kTorso = {"torso",      SettingType::IntList,
                                        "[256, 256]", 1.0,
-                                       65536.0,      "hidden layer widths of the torso (seed Table 3: 256-256)",
+                                       65536.0,      "hidden layer widths of the torso (HO2 paper, Table 3: 256-256)",
                                        nullptr};
 inline constexpr SettingSpec kHead = {"head",  SettingType::IntList,
                                       "[]",    1.0,
-                                      65536.0, "hidden layer widths of each part after the torso (seed Table 4: [100])",
+                                      65536.0, "hidden layer widths of each part after the torso (HO2 paper, Table 4: [100])",
                                       nullptr};
 inline constexpr SettingSpec kActivation = {
-    "activation",   SettingType::String, "\"elu\"", 0.0, 0.0, "activation of the hidden layers (seed Table 3: elu)",
+    "activation",   SettingType::String, "\"elu\"", 0.0, 0.0, "activation of the hidden layers (HO2 paper, Table 3: elu)",
     "elu|relu|tanh"};
 inline constexpr SettingSpec kLayerNormFirst = {"layer_norm_first",
                                                 SettingType::Bool,
                                                 "true",
                                                 0.0,
                                                 0.0,
-                                                "layer norm followed by tanh on the first torso layer (seed Table 3)",
+                                                "layer norm followed by tanh on the first torso layer (HO2 paper, Table 3)",
                                                 nullptr};
 inline constexpr SettingSpec kNumOptions = {
-    "num_options", SettingType::Int, "4", 1.0, 256.0, "number of options / mixture components K (seed Table 3: 4)",
+    "num_options", SettingType::Int, "4", 1.0, 256.0, "number of options / mixture components K (HO2 paper, Table 3: 4)",
     nullptr};
 inline constexpr SettingSpec kInitScale = {
     "init_scale", SettingType::Float, "0.3", 1e-6, 1e3, "action stddev of every option at initialisation", nullptr};
@@ -39,7 +39,7 @@ inline constexpr SettingSpec kSpreadOptionMeans = {
     "true",
     0.0,
     0.0,
-    "start the K option means spread between action minimum and maximum (seed B.1)",
+    "start the K option means spread between action minimum and maximum (HO2 paper, B.1)",
     nullptr};
 inline constexpr SettingSpec kTanhMean = {
     "tanh_mean",
@@ -55,7 +55,7 @@ inline constexpr SettingSpec kMultiTaskHeads = {
     "false",
     0.0,
     0.0,
-    "one controller / termination head per task, selected by the row's task index (seed Table 4, A.3)",
+    "one controller / termination head per task, selected by the row's task index (HO2 paper, Table 4, A.3)",
     nullptr};
 inline constexpr SettingSpec kOptionGroups = {"option_groups",
                                               SettingType::StringList,

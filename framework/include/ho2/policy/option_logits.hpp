@@ -1,7 +1,7 @@
 #pragma once
 // The high-level half of an option policy as the fused option ops consume it: the
 // controller logits (pi_C) and the termination logits (beta) of N rows, either of
-// which may be absent (notes: "The option policy").
+// which may be absent (docs/algorithm.md, "The option policy").
 //   no controller logits  -> K == 1 (log pi_C == 0)
 //   no termination logits -> beta == 1: a fresh controller draw every step (RHPO)
 #include <optional>

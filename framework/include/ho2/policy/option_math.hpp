@@ -1,5 +1,5 @@
 #pragma once
-// Log-probabilities of the option model (notes: "The option policy"), as tape ops
+// Log-probabilities of the option model (docs/algorithm.md, "The option policy"), as tape ops
 // templated on the scalar (float for learning, double for exact tests).
 //
 //   log pi_L(a | s, o)            option_log_prob      (N_s sampled actions per row too)

@@ -3,7 +3,7 @@
 // mixture, HO2 options), built from one configuration.
 //
 //   observation groups --(information asymmetry: each part sees its own groups)-->
-//   torso (Linear + layer norm + tanh, then Linear + activation ...; seed Table 3)
+//   torso (Linear + layer norm + tanh, then Linear + activation ...; HO2 paper, Table 3)
 //     -> options:     K Gaussians pi_L(a | s, o), mean and state-dependent scale
 //     -> controller:  K logits of pi_C(o | s)        (one head per task if multi-task)
 //     -> termination: K logits of beta(s, o)         (one head per task if multi-task)
@@ -11,8 +11,8 @@
 // Parts that see the same groups share one torso (so without information asymmetry
 // there is a single torso, as in the gym experiments). Options are shared across
 // tasks; controller and terminations get per-task heads selected by each row's task
-// index (seed Table 4, A.3). Option means start spread between the action bounds
-// (seed B.1). The scale is softplus(x) * init_scale / softplus(0) + min_scale, so it
+// index (paper, Table 4, A.3). Option means start spread between the action bounds
+// (paper, B.1). The scale is softplus(x) * init_scale / softplus(0) + min_scale, so it
 // starts near init_scale and never falls below min_scale.
 #include <optional>
 #include <span>
@@ -27,7 +27,7 @@
 namespace ho2 {
 
 struct OptionNetworkConfig {
-  std::vector<int> torso = {256, 256};  // seed Table 3: policy net 256-256
+  std::vector<int> torso = {256, 256};  // paper, Table 3: policy net 256-256
   std::vector<int> head = {};           // hidden layers of each part after the torso (Table 4: 100)
   Activation activation = Activation::Elu;
   bool layer_norm_first = true;  // layer norm + tanh on the first torso layer (Table 3)

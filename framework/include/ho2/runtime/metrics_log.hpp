@@ -1,10 +1,11 @@
 #pragma once
 // metrics.csv: one header row, then one row per log interval. Columns are fixed
-// when the run starts (README, "metrics.csv columns"); a value a row lacks (an
+// when the run starts (docs/experiments.md, "metrics.csv columns"); a value a row lacks (an
 // evaluation that did not run, a metric before learning starts) is an empty cell.
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,17 @@ class MetricsLog {
   std::vector<std::string> columns_;
   std::ofstream out_;
 };
+
+// metrics.csv read back: its columns and, per row, every column's value (NaN where
+// the cell is empty).
+struct MetricsTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  // The index of `column` in `columns`, or none.
+  std::optional<std::size_t> find(const std::string& column) const;
+};
+// Throws std::runtime_error when the file cannot be read or a cell is no number.
+MetricsTable read_metrics(const std::filesystem::path& file);
 
 // The one-line progress display: rewritten in place on a terminal, plain lines
 // otherwise (logs, CI).

@@ -1,5 +1,5 @@
 #pragma once
-// Replay of trajectory segments (seed Table 3: capacity 2e6, sequence length 8).
+// Replay of trajectory segments (HO2 paper, Table 3: capacity 2e6, sequence length 8).
 //
 // Episodes are appended whole, so an episode's steps are contiguous slots of a ring
 // buffer: slot t holds (s_t, a_t, r_t of every task, o_t, flags) and one closing

@@ -1,7 +1,7 @@
 #pragma once
 // The training runtime: actors, learner, evaluation, metrics, plots, checkpoints.
 //
-// async mode (the seed's setting): N actor threads step their simulators with a
+// async mode (the HO2 paper's setting, appendix B.1): N actor threads step their simulators with a
 // policy copy refreshed every `policy_refresh` steps; a learner thread keeps the
 // ratio of learner to environment steps (actors wait when they run more than 100
 // learner steps ahead of it); the main thread evaluates, logs and checkpoints. sync mode: one thread interleaves the same work in a fixed order,

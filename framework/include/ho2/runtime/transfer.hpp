@@ -1,5 +1,5 @@
 #pragma once
-// Sequential transfer (seed B.3): a new run starts from parameters of an earlier
+// Sequential transfer (HO2 paper, appendix B.3): a new run starts from parameters of an earlier
 // run, e.g. options pre-trained on other tasks under a fresh high-level controller.
 //
 // [transfer] from = RUN_OR_CHECKPOINT names the source (a run folder: its newest

@@ -1,21 +1,21 @@
 #pragma once
-// The "go to one of 3 targets" task (seed A.1, B.4, Table 9), independent of the
+// The "go to one of 3 targets" task (HO2 paper, appendices A.1, B.4, Table 9), independent of the
 // body and the physics backend. Pointmass, the MuJoCo and the Bullet plugins share
 // it so that the task is the same whatever moves the body.
 //
-// Task (seed B.4): a square room [-room_half_size, room_half_size]^2 (metres, the
+// Task (paper, B.4): a square room [-room_half_size, room_half_size]^2 (metres, the
 // floor is z = 0) holds 3 targets; the task index selects the target of interest.
 // "The agent receives a sparse reward of +60 if part of its body reaches a square
 // surrounding the predicate location, and 0 otherwise. Both the agent spawn
 // location and target locations are randomized at the start of each episode."
 //
-// Every step reports the reward of all 3 tasks (seed B.2: every transition stores
+// Every step reports the reward of all 3 tasks (paper, B.2: every transition stores
 // the rewards of every task): reward[i] = 60 while a body point lies inside the
 // axis-aligned square of half side `target_half_size` around target i, else 0.
 // A step inside target k is a success of task k, but no step ever terminates the
 // episode: it runs to the time limit and keeps paying +60 per step inside the
 // square. Termination must not depend on the task, because every transition is
-// learned for every task (seed B.2: rewards "for all possible tasks ...
+// learned for every task (paper, B.2: rewards "for all possible tasks ...
 // independent of the generating policy"): had reaching target k ended the episode,
 // the replayed copy for task j != k would see a terminal state where task j goes
 // on, and a +60 without the end that task j's own episodes have.
@@ -24,7 +24,7 @@
 //   "proprio"  the body's own state (backend-defined size)
 //   "targets"  9 floats: for each target i = 0, 1, 2 the ego-centric coordinates
 //              (forward, left, up) of target_i - body_position, i.e. the world
-//              offset rotated by -yaw into the body's heading frame (seed B.4:
+//              offset rotated by -yaw into the body's heading frame (paper, B.4:
 //              "the ego-centric coordinates of all target locations")
 //   "task"     3 floats: one-hot task index (Table 9: "Task Index 3")
 #include <array>
@@ -43,7 +43,7 @@ class Rng;
 inline constexpr int kGotoNumTargets = 3;
 inline constexpr int kGotoTargetsObsSize = 3 * kGotoNumTargets;  // Table 9: "Target locations 9"
 inline constexpr int kGotoTaskObsSize = kGotoNumTargets;         // Table 9: "Task Index 3"
-inline constexpr float kGotoArrivalReward = 60.0f;               // seed B.4: "+60"
+inline constexpr float kGotoArrivalReward = 60.0f;               // paper, B.4: "+60"
 
 // Geometry of the room and the targets (metres).
 struct GotoTargetsSettings {
@@ -105,7 +105,7 @@ struct PlanarPoint {
   double y = 0.0;
 };
 
-// One episode's random layout (seed B.4: spawn and targets randomized per episode).
+// One episode's random layout (paper, B.4: spawn and targets randomized per episode).
 struct GotoTargetsLayout {
   std::array<PlanarPoint, kGotoNumTargets> targets{};  // on the floor, z = 0
   PlanarPoint spawn{};
