@@ -26,3 +26,6 @@ foreach(t test_loader test_config)
   target_compile_definitions(${t} PRIVATE HO2_TEST_PLUGIN_DIR="${test_plugin_dir}"
                                           HO2_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endforeach()
+# A policy swapped with --set: the real policy heads name where a setting belongs.
+add_dependencies(test_config gaussian mixture options)
+target_compile_definitions(test_config PRIVATE HO2_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")

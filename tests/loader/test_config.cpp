@@ -145,3 +145,19 @@ TEST_CASE("a valid simulator and experiment section raise no diagnostics of thei
     CHECK(d.key.rfind("experiment.", 0) != 0);
   }
 }
+
+TEST_CASE("a setting of another plugin of the same kind names the plugin it belongs to") {
+  const fs::path file = fs::path(HO2_CONFIG_DIR) / "pointmass.toml";  // an options policy with num_options
+  const auto ds = diagnostics_of(file, {"policy.plugin=gaussian"});
+  const ConfigDiagnostic* d = find(ds, "policy.num_options");
+  REQUIRE(d != nullptr);
+  CHECK(contains(d->message, "belongs to"));
+  CHECK(contains(d->message, "'options'"));
+  CHECK(contains(d->message, "not 'gaussian'"));
+  CHECK(d->line > 0);
+  // A key no plugin of the kind declares stays an unknown setting.
+  const auto typo = diagnostics_of(file, {"policy.num_optionz=3"});
+  const ConfigDiagnostic* t = find(typo, "policy.num_optionz");
+  REQUIRE(t != nullptr);
+  CHECK(contains(t->message, "unknown setting"));
+}

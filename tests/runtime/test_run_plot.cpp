@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "ho2/runtime/learning_curve_plot.hpp"
 #include "ho2/runtime/run_plot.hpp"
 
 namespace fs = std::filesystem;
@@ -231,6 +232,26 @@ TEST_CASE("axis tick labels print 0, not -0") {
   CHECK(svg.find(">-0.5</text>") != std::string::npos);
   CHECK(svg.find(">-0<") == std::string::npos);
   CHECK(svg.find(">-0.0<") == std::string::npos);
+}
+
+// The run folder's own learning_curves.svg: ticks at multiples of the step (a zero
+// tick reads 0 however the range falls), a labelled y axis.
+TEST_CASE("learning_curves.svg prints 0, not -0 or a rounding residue, and labels its axes") {
+  const fs::path file = fresh("curves") / "learning_curves.svg";
+  std::vector<ho2::EvalResult> evals(3);
+  const double returns[] = {-0.05, 0.5, 1.0};  // the first tick is ceil(-0.51) * 0.2 = -0
+  for (std::size_t i = 0; i < evals.size(); ++i) {
+    evals[i].env_steps = static_cast<std::int64_t>(i) * 3000;
+    evals[i].return_mean = {returns[i]};
+    evals[i].success_rate = {0.0};
+  }
+  ho2::write_learning_curves(file, "t", {"task"}, evals);
+  const std::string svg = read(file);
+  CHECK(svg.find("'end'>0</text>") != std::string::npos);
+  CHECK(svg.find(">-0<") == std::string::npos);
+  CHECK(svg.find("e-1") == std::string::npos);  // no residue such as 5.55112e-17
+  CHECK(svg.find(">evaluation return</text>") != std::string::npos);
+  CHECK(svg.find(">environment steps</text>") != std::string::npos);
 }
 
 TEST_CASE("a missing column is an error naming the run and the column; through ho2 plot, exit 2") {

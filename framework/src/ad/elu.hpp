@@ -47,10 +47,15 @@ inline __m512 exp_nonpositive(__m512 x) {
 }
 
 // v where v > 0 or NaN, exp(v) - 1 elsewhere. The exponential's argument is
-// -min(|v|, 86) (one range instruction; exp(-86) - 1 is -1 in float like any smaller
-// argument's): v itself for v in [-86, 0], and a value never used for v > 0.
+// -min(|v|, 86) (exp(-86) - 1 is -1 in float like any smaller argument's): v itself
+// for v in [-86, 0], and a value never used for v > 0. AVX-512 DQ does it in one range
+// instruction; AVX-512 F alone takes max(min(v, 0), -86), the same value for v <= 0.
 inline __m512 elu_ps(__m512 v) {
+#if defined(__AVX512DQ__)
   const __m512 argument = _mm512_range_ps(v, _mm512_set1_ps(86.0f), 0b1110);  // min |.|, sign set
+#else
+  const __m512 argument = _mm512_max_ps(_mm512_min_ps(v, _mm512_setzero_ps()), _mm512_set1_ps(-86.0f));
+#endif
   const __mmask16 nonpositive = _mm512_cmp_ps_mask(v, _mm512_setzero_ps(), _CMP_LE_OQ);
   return _mm512_mask_sub_ps(v, nonpositive, exp_nonpositive(argument), _mm512_set1_ps(1.0f));
 }

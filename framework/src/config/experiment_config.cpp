@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 #include "ho2/text.hpp"
@@ -185,9 +186,14 @@ toml::table parse_literal(const std::string& text, bool bare_word_is_string) {
   }
 }
 
+// The plugins (other than the section's own) whose schema declares a key: a
+// setting left over from swapping plugins with --set names where it belongs.
+using KeyOwners = std::function<std::vector<std::string>(const std::string& key)>;
+
 // Validates one section against its schema; unknown keys are errors.
 Settings resolve_table(const toml::table* table, const SettingSchema& schema, const std::string& section,
-                       const std::vector<std::string>& ignored_keys, Diagnostics& diag) {
+                       const std::vector<std::string>& ignored_keys, Diagnostics& diag,
+                       const KeyOwners& owners = {}) {
   Settings settings(section);
   std::vector<std::string> names;
   for (const auto& s : schema) names.push_back(s.name);
@@ -197,8 +203,17 @@ Settings resolve_table(const toml::table* table, const SettingSchema& schema, co
     for (const auto& [k, v] : *table) {
       const std::string key(k.str());
       if (std::find(ignored_keys.begin(), ignored_keys.end(), key) != ignored_keys.end()) continue;
-      if (std::find(names.begin(), names.end(), key) == names.end())
+      if (std::find(names.begin(), names.end(), key) != names.end()) continue;
+      const std::vector<std::string> others = owners ? owners(key) : std::vector<std::string>{};
+      if (others.empty()) {
         diag.add(&k.source(), section + "." + key, "unknown setting" + did_you_mean(key, suggestions));
+      } else {
+        std::string list;
+        for (const auto& o : others) list += (list.empty() ? "'" : ", '") + o + "'";
+        const toml::node* own = table->get("plugin");
+        const std::string mine = own != nullptr && own->is_string() ? own->as_string()->get() : section;
+        diag.add(&k.source(), section + "." + key, "belongs to " + list + ", not '" + mine + "'");
+      }
     }
   }
   for (const auto& s : schema) {
@@ -350,7 +365,15 @@ ExperimentConfig load_parsed(toml::table root, const fs::path& file, const std::
     try {
       const PluginInfo& info = config.registry->info(kPluginKinds[i], name);
       targets[i]->plugin = name;
-      targets[i]->settings = resolve_table(table, info.settings, section, {"plugin"}, diag);
+      const KeyOwners owners = [&, kind = kPluginKinds[i]](const std::string& key) {
+        std::vector<std::string> found;
+        for (const PluginInfo* other : config.registry->plugins(kind))
+          if (other->name != name && std::any_of(other->settings.begin(), other->settings.end(),
+                                                 [&](const auto& spec) { return spec.name == key; }))
+            found.push_back(other->name);
+        return found;
+      };
+      targets[i]->settings = resolve_table(table, info.settings, section, {"plugin"}, diag, owners);
     } catch (const UnknownPlugin& e) {
       diag.add(plugin, section + ".plugin", e.what());
     }

@@ -33,16 +33,23 @@ void write_learning_curves(const std::filesystem::path& file, const std::string&
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H << "' font-family='sans-serif' font-size='12'>\n"
       << "<rect width='100%' height='100%' fill='white'/>\n"
       << "<text x='" << left << "' y='22' font-size='15'>" << svg_escape(title) << ": evaluation return</text>\n";
-  // Grid and ticks.
+  // Grid and ticks at integer multiples of the step (summing steps would print
+  // rounding residues such as -0 or 1e-13 where the tick is zero).
   const double ystep = nice_step(ymax - ymin, 6), xstep = nice_step(xmax, 6);
-  for (double y = std::ceil(ymin / ystep) * ystep; y <= ymax; y += ystep)
+  for (auto i = static_cast<long>(std::ceil(ymin / ystep)); static_cast<double>(i) * ystep <= ymax; ++i) {
+    const double y = static_cast<double>(i) * ystep;
     svg << "<line x1='" << left << "' x2='" << left + pw << "' y1='" << Y(y) << "' y2='" << Y(y)
-        << "' stroke='#ddd'/><text x='" << left - 6 << "' y='" << Y(y) + 4 << "' text-anchor='end'>" << y << "</text>\n";
-  for (double x = 0; x <= xmax; x += xstep)
+        << "' stroke='#ddd'/><text x='" << left - 6 << "' y='" << Y(y) + 4 << "' text-anchor='end'>" << (i == 0 ? 0.0 : y)
+        << "</text>\n";
+  }
+  for (long i = 0; static_cast<double>(i) * xstep <= xmax; ++i) {
+    const double x = static_cast<double>(i) * xstep;
     svg << "<line x1='" << X(x) << "' x2='" << X(x) << "' y1='" << top << "' y2='" << top + ph
         << "' stroke='#eee'/><text x='" << X(x) << "' y='" << top + ph + 16 << "' text-anchor='middle'>" << x << "</text>\n";
+  }
   svg << "<rect x='" << left << "' y='" << top << "' width='" << pw << "' height='" << ph << "' fill='none' stroke='#333'/>\n"
-      << "<text x='" << left + pw / 2 << "' y='" << H - 10 << "' text-anchor='middle'>environment steps</text>\n";
+      << "<text x='" << left + pw / 2 << "' y='" << H - 10 << "' text-anchor='middle'>environment steps</text>\n"
+      << "<text transform='translate(16," << top + ph / 2 << ") rotate(-90)' text-anchor='middle'>evaluation return</text>\n";
   // One line per task, and the mean dashed in black.
   const std::size_t tasks = task_names.size();
   for (std::size_t k = 0; k <= tasks; ++k) {
