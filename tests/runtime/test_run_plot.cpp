@@ -101,7 +101,7 @@ int exit_code(const std::string& args, const fs::path& log) {
 
 }  // namespace
 
-TEST_CASE("runs whose configs differ only in the seed form one group") {
+TEST_CASE("runs whose configs differ only in experiment.seed form one group") {
   const fs::path root = fresh("grouping");
   for (int seed : {1, 2, 3}) write_run(root / ("ho2-s" + std::to_string(seed)), config("ho2", seed), metrics({{0, 1}}));
   PlotData data = load(root);

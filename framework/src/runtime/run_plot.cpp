@@ -28,7 +28,7 @@ namespace {
 
 using FlatConfig = std::map<std::string, std::string>;
 
-// The settings that differ between the seeds of one experiment: the seed, and the
+// The settings that differ between the runs of one experiment: experiment.seed, and the
 // folder the run folder went into.
 constexpr const char* kSeedOnlyKeys[] = {"experiment.seed", "experiment.output"};
 
