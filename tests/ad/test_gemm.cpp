@@ -322,8 +322,10 @@ namespace {
 // The single-precision elu (its own exponential on AVX-512, elu.hpp) against double
 // precision, from below float's exp range to large positive values: a positive v
 // comes back unchanged, a negative one within 2^-24 of expm1(v) (half an ulp of the
-// -1 it approaches), and -inf, inf and NaN are handled (-1, inf, NaN). Values are
-// dense in [-2, 0), where the exponential's table and polynomial do their work.
+// -1 it approaches) on AVX-512 and within 2^-23 through Eigen's exponential (without
+// FMA, as in a portable build, it is off by up to 1.04 * 2^-24), and -inf, inf and NaN
+// are handled (-1, inf, NaN). Values are dense in [-2, 0), where the exponential's
+// table and polynomial do their work.
 TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
   std::vector<float> v;
   for (double e = -12; e <= 3; e += 0.01) {
@@ -336,6 +338,7 @@ TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
   Tape tape;
   tape.set_requires_grad(false);
   const Matrix& y = tape.value(elu(tape.constant(Eigen::Map<const Matrix>(v.data(), 1, n))));
+  const double bound = std::ldexp(1.0, std::string(detail::gemm_kernels()) == "avx512" ? -24 : -23);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double x = v[std::size_t(i)];
     const double exact = x > 0 ? x : std::expm1(x);
@@ -343,7 +346,7 @@ TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
     if (x > 0)
       CHECK(y(0, i) == v[std::size_t(i)]);
     else
-      CHECK(std::abs(double(y(0, i)) - exact) <= std::ldexp(1.0, -24));
+      CHECK(std::abs(double(y(0, i)) - exact) <= bound);
   }
   const float special[] = {-INFINITY, INFINITY, NAN};
   const Matrix& s = tape.value(elu(tape.constant(Eigen::Map<const Matrix>(special, 1, 3))));

@@ -161,13 +161,14 @@ TEST_CASE("the fingerprint comparison names each differing field with both value
   CHECK(diff[1].rfind("C++ standard library = ", 0) == 0);
   other = base;
   other.eigen_version = 30302;
-  other.eigen_max_align_bytes = 16;
+  // A value the framework does not have (a portable build has 16 itself).
+  other.eigen_max_align_bytes = base.eigen_max_align_bytes == 16 ? 64 : 16;
   CHECK(fingerprint_mismatches(other, base) ==
         std::vector<std::string>{"Eigen version = 3.3.2, this framework with " + std::to_string(EIGEN_WORLD_VERSION) +
                                      "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
                                      std::to_string(EIGEN_MINOR_VERSION),
-                                 "EIGEN_MAX_ALIGN_BYTES = 16, this framework with " +
-                                     std::to_string(base.eigen_max_align_bytes)});
+                                 "EIGEN_MAX_ALIGN_BYTES = " + std::to_string(other.eigen_max_align_bytes) +
+                                     ", this framework with " + std::to_string(base.eigen_max_align_bytes)});
 }
 
 TEST_CASE("a factory that throws is FactoryError carrying the cause") {

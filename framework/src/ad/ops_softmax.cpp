@@ -19,7 +19,10 @@ void lines_softmax(const X& x, S&& soft, L&& lse) {
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     T m = x.row(i).maxCoeff();
     if (!std::isfinite(m)) m = T(0);  // -inf line: shifting by 0 keeps exp() at 0, not NaN
-    soft.row(i).array() = (x.row(i).array() - m).exp();
+    // -inf entries are set to 0 rather than left to exp(): Eigen's SSE2 exponential
+    // clamps its argument and returns about 1e-308 for them.
+    soft.row(i).array() = (x.row(i).array() == -std::numeric_limits<T>::infinity())
+                              .select(T(0), (x.row(i).array() - m).exp());
     const T s = soft.row(i).sum();
     if (s > T(0)) {
       soft.row(i) /= s;
