@@ -1,5 +1,7 @@
 # The framework library: interfaces, plugin loader, experiment config, autodiff,
-# runtime. Plugins and programs link to it; it links to no plugin.
+# runtime, analysis. Plugins and programs link to it; it links to no plugin and knows
+# no algorithm. Beside it: the option machinery (options/), task logic shared by
+# simulators (tasks/) and the conformance suites (conformance/), each its own library.
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/ho2/version.hpp @ONLY)
 
 file(GLOB_RECURSE framework_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -18,18 +20,23 @@ target_compile_features(ho2_framework PUBLIC cxx_std_20)
 target_compile_definitions(ho2_framework PUBLIC BOOST_DLL_USE_STD_FS EIGEN_DONT_PARALLELIZE)
 target_link_libraries(ho2_framework
   PUBLIC Eigen3::Eigen Boost::headers OpenMP::OpenMP_CXX Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 # Where discovery looks after [plugins] paths and HO2_PLUGIN_PATH: the build's
 # plugin folder when libho2.so runs from the build tree, else <libdir>/ho2/plugins.
 target_compile_definitions(ho2_framework PRIVATE
   HO2_BUILD_PLUGIN_DIR="${HO2_PLUGIN_OUTPUT_DIR}"
   HO2_BUILD_LIB_DIR="${CMAKE_LIBRARY_OUTPUT_DIRECTORY}")
 
+include(Ho2Library)
+add_subdirectory(options)
+add_subdirectory(tasks)
+add_subdirectory(conformance)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(cli_sources)
   add_executable(ho2_cli ${cli_sources})
   set_target_properties(ho2_cli PROPERTIES OUTPUT_NAME ho2)
-  target_link_libraries(ho2_cli PRIVATE ho2_framework CLI11::CLI11)
+  target_link_libraries(ho2_cli PRIVATE ho2_framework ho2_conformance CLI11::CLI11)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)

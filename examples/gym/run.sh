@@ -8,6 +8,8 @@
 # SEEDS      seeds per task and algorithm (default 1)
 # TASKS      gym bodies (default "hopper halfcheetah walker2d ant")
 # ALGOS      algorithms (default "mpo rhpo ho2 ho2_limited_switches")
+# SETS       further overrides for every run, space-separated section.key=value
+#            (e.g. SETS="runner.learner_steps_per_env_step=0.125")
 # AT         x values of the table (default 100000,300000,1000000)
 # OUT        the folder of the runs (default runs/gym); an existing one is continued:
 #            a finished run is not trained again, an unfinished one resumes from its
@@ -46,6 +48,7 @@ for task in $tasks; do
       runs+=("$run")
       sets=(--set experiment.seed="$seed")
       [ -n "${ENV_STEPS:-}" ] && sets+=(--set runner.env_steps="$ENV_STEPS")
+      for s in ${SETS:-}; do sets+=(--set "$s"); done
       budget=$(budget_of "$config" "${sets[@]}")
       if [ "$(trained_steps "$run")" -ge "$budget" ]; then continue; fi
       if compgen -G "$run/checkpoints/ckpt-*.ho2ckpt" > /dev/null; then

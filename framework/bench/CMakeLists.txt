@@ -27,7 +27,7 @@ set(bench_learner_sources
   ${PROJECT_SOURCE_DIR}/optimizers/mpo/dual_variables.cpp
   ${PROJECT_SOURCE_DIR}/optimizers/mpo/task_replication.cpp)
 add_executable(bench_learner bench_learner.cpp ${bench_learner_sources})
-target_link_libraries(bench_learner PRIVATE ho2_framework)
+target_link_libraries(bench_learner PRIVATE ho2_framework ho2_options)
 
 # Actor throughput with the HO2 policy in the loop next to the raw simulator rate,
 # and the quickstart's end-to-end rate; loads the plugins as a run does.

@@ -26,6 +26,9 @@ if(NOT tomlplusplus_FOUND AND PkgConfig_FOUND)
 endif()
 ho2_require(tomlplusplus_FOUND "toml++ 3.3" libtomlplusplus-dev)
 
+find_package(nlohmann_json 3.11 QUIET)
+ho2_require(nlohmann_json_FOUND "nlohmann-json 3.11" nlohmann-json3-dev)
+
 find_package(OpenMP QUIET COMPONENTS CXX)
 ho2_require(OpenMP_CXX_FOUND "OpenMP for C++ (libgomp)" libgomp1)
 

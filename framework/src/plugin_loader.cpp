@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <vector>  // before boost/dll: boost/dll/library_info.hpp needs it
 
 #include <boost/dll/shared_library.hpp>
@@ -56,7 +57,11 @@ SettingSchema make_schema(const SettingSpec* specs, std::uint32_t count) {
     info.min = s.min;
     info.max = s.max;
     info.meaning = s.meaning ? s.meaning : "";
-    if (s.choices != nullptr) {
+    if (s.choices != nullptr && std::string_view(s.choices) == "@observation_groups") {
+      info.refers_to = SettingRef::ObservationGroups;
+    } else if (s.choices != nullptr && std::string_view(s.choices) == "@tasks") {
+      info.refers_to = SettingRef::Tasks;
+    } else if (s.choices != nullptr) {
       std::stringstream in(s.choices);
       for (std::string c; std::getline(in, c, '|');) info.choices.push_back(c);
     }

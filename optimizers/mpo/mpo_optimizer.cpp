@@ -15,7 +15,7 @@
 #include "ho2/ad/grad_clip.hpp"
 #include "ho2/ad/parallel.hpp"
 #include "ho2/ad/serialization.hpp"
-#include "ho2/policy/option_math.hpp"
+#include "ho2/options/option_math.hpp"
 #include "ho2/threads.hpp"
 #include "temperature.hpp"
 #include "trust_region.hpp"
@@ -166,7 +166,7 @@ Metrics MpoOptimizer::step(const SegmentBatch& batch) {
   // own parameters (each writes its own metrics), so with two or more kernel
   // threads they run side by side, each single-threaded: one fork/join for both
   // instead of one per op of two small (B-row) networks.
-  detail::parallel_items(2, std::min(num_threads(), 2), [&](int part, int) {
+  parallel_items(2, std::min(num_threads(), 2), [&](int part, int) {
     if (part == 0) {
       update_critic(metrics);
     } else {
@@ -295,7 +295,7 @@ void MpoOptimizer::sample_and_evaluate(const Matrix& mean, const Matrix& stddev,
   }
   sample_q_.resize(R1, N);
   state_share_ = &target_tape_.value(target_critic_->state_share(target_tape_.constant_ref(rows_.observations)));
-  detail::parallel_items(N, workers, [&](int j, int worker) {
+  parallel_items(N, workers, [&](int j, int worker) {
     Rng rng = step_streams.split(static_cast<std::uint64_t>(j));
     sample_block(j, mean, stddev, rng);
     evaluate_block(j, *sample_tapes_[static_cast<std::size_t>(worker)]);
@@ -424,15 +424,11 @@ void MpoOptimizer::temperature_and_weights(StepMetrics& metrics) {
   }
 }
 
-// M-step (paper, C.2, Eq. 16) with the multipliers held fixed.
-void MpoOptimizer::update_policy(StepMetrics& metrics) {
-  const int T = rows_.steps, B = rows_.batch, R = T * B;
-  const int R1 = R + B;
+// Samples of the steps < T in the sample-major layout of option_log_prob, their
+// weights q_tj / #valid, and the same weights summed per sampled option.
+void MpoOptimizer::gather_weighted_samples() {
+  const int R = rows_.steps * rows_.batch, R1 = R + rows_.batch;
   const int N = config_.action_samples, K = num_options_;
-  const std::span<const int> task = std::span<const int>(rows_.task).first(static_cast<std::size_t>(R));
-
-  // Samples of the steps < T in the sample-major layout of option_log_prob, their
-  // weights q_tj / #valid, and the same weights summed per sampled option.
   policy_action_.resize(static_cast<Eigen::Index>(N) * R, sample_action_.cols());
   policy_option_.resize(static_cast<std::size_t>(N) * R);
   sample_weight_column_.resize(static_cast<Eigen::Index>(N) * R, 1);
@@ -449,6 +445,14 @@ void MpoOptimizer::update_policy(StepMetrics& metrics) {
       option_weight_(r, o) += w;
     }
   }
+}
+
+// M-step (paper, C.2, Eq. 16) with the multipliers held fixed.
+void MpoOptimizer::update_policy(StepMetrics& metrics) {
+  const int T = rows_.steps, B = rows_.batch, R = T * B;
+  const int K = num_options_;
+  const std::span<const int> task = std::span<const int>(rows_.task).first(static_cast<std::size_t>(R));
+  gather_weighted_samples();
 
   policy_tape_.clear();
   online_observations_ = rows_.observations.topRows(R);
@@ -502,9 +506,13 @@ void MpoOptimizer::update_policy(StepMetrics& metrics) {
   kl_cov_ = metrics.kl_cov = tape.value(kl_cov)(0, 0);
   kl_controller_ = metrics.kl_controller = kl_controller ? tape.value(*kl_controller)(0, 0) : 0.0;
   kl_termination_ = metrics.kl_termination = kl_termination ? tape.value(*kl_termination)(0, 0) : 0.0;
+  record_option_diagnostics(tape.value(log_alpha), out, metrics);
+}
 
-  // Diagnostics: entropy of alpha_t, and beta(s_t, o_{t-1}) of the executed option.
-  const Matrix& la = tape.value(log_alpha);
+// Diagnostics: entropy of alpha_t, and beta(s_t, o_{t-1}) of the executed option.
+void MpoOptimizer::record_option_diagnostics(const Matrix& la, const PolicyOutput& out, StepMetrics& metrics) const {
+  const int B = rows_.batch, R = rows_.steps * B, K = num_options_;
+  const Tape& tape = policy_tape_;
   double entropy = 0;
   for (int r = 0; r < R; ++r)
     if (row_weight_(r, 0) > 0)

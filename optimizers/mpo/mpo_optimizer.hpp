@@ -58,7 +58,9 @@ class MpoOptimizer final : public Optimizer {
   void compute_critic_targets(const Matrix& mean, const Matrix& stddev);
   void update_critic(StepMetrics& metrics);
   void temperature_and_weights(StepMetrics& metrics);
+  void gather_weighted_samples();
   void update_policy(StepMetrics& metrics);
+  void record_option_diagnostics(const Matrix& log_alpha, const PolicyOutput& out, StepMetrics& metrics) const;
   void update_duals();
   void sync_targets();
   void read_state(std::istream& in);

@@ -1,7 +1,7 @@
 #include "forward_inference.hpp"
 
-#include "ho2/inference/option_sampling.hpp"
-#include "ho2/inference/segment_filter.hpp"
+#include "ho2/options/option_sampling.hpp"
+#include "ho2/options/segment_filter.hpp"
 
 namespace ho2 {
 

@@ -1,6 +1,6 @@
 #include "limited_switches_inference.hpp"
 
-#include "ho2/inference/segment_filter.hpp"
+#include "ho2/options/segment_filter.hpp"
 
 namespace ho2 {
 

@@ -3,7 +3,7 @@
 // terminations per segment (HO2 paper, Eq. 17, C.3; B.1 uses 2 per sequence of 8, B.3 4
 // per 16). The forward recursion runs over (option, switch count) and marginalises
 // the count; acting enforces the same limit over windows of `window` steps.
-#include "ho2/inference/option_sampling.hpp"
+#include "ho2/options/option_sampling.hpp"
 #include "ho2/inference_engine.hpp"
 #include "ho2/settings.hpp"
 

@@ -3,10 +3,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "ho2/inference/option_sampling.hpp"
-#include "ho2/inference/segment_filter.hpp"
-#include "ho2/policy/log_space.hpp"
-#include "ho2/policy/option_math.hpp"
+#include "ho2/options/option_sampling.hpp"
+#include "ho2/options/segment_filter.hpp"
+#include "ho2/options/log_space.hpp"
+#include "ho2/options/option_math.hpp"
 
 namespace ho2 {
 
@@ -24,7 +24,7 @@ template <class T>
 std::vector<int> sample_option_chain(const OptionLogits<T>& logits, int steps, int batch, Rng& rng) {
   const int k = logits.num_options;
   const int rows = steps * batch;
-  detail::check_option_logits(logits, rows);
+  check_option_logits(logits, rows);
   std::vector<int> options(static_cast<std::size_t>(rows), 0);
   if (k == 1) return options;
   const MatrixT<T>& c = logits.controller->tape->value(*logits.controller);
@@ -35,10 +35,10 @@ std::vector<int> sample_option_chain(const OptionLogits<T>& logits, int steps, i
     OptionState state;
     for (int t = 0; t < steps; ++t) {
       const int r = t * batch + b;
-      detail::log_softmax_row(&c(r, 0), lc.data(), k);
+      log_space::log_softmax_row(&c(r, 0), lc.data(), k);
       for (int o = 0; o < k; ++o) pc[o] = static_cast<float>(std::exp(lc[o]));
       for (std::size_t o = 0; o < beta.size(); ++o)
-        beta[o] = static_cast<float>(std::exp(detail::log_sigmoid((*term)(r, static_cast<int>(o)))));
+        beta[o] = static_cast<float>(std::exp(log_space::log_sigmoid((*term)(r, static_cast<int>(o)))));
       options[static_cast<std::size_t>(r)] = draw_option(state, pc, beta, rng);
     }
   }

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "ho2/inference_engine.hpp"
-#include "ho2/policy/option_logits.hpp"
+#include "ho2/options/option_logits.hpp"
 #include "ho2/settings.hpp"
 
 namespace ho2 {

@@ -12,11 +12,13 @@ endif()
 # `ho2 conformance libho2_template.so` runs each plugin's suite (one ctest in tree).
 ho2_add_plugin(template
   SOURCES template_simulator.cpp template_policy.cpp template_inference.cpp template_optimizer.cpp
-          template_plugin.cpp)
+          template_plugin.cpp
+  LIBS ho2::options)
 
 # The unit tests use the project's doctest main, so they build in the ho2 tree only.
 if(COMMAND ho2_add_test)
   ho2_add_test(NAME template_tests
     SOURCES tests/test_template.cpp template_simulator.cpp template_policy.cpp template_inference.cpp
-            template_optimizer.cpp)
+            template_optimizer.cpp
+    LIBS ho2::options ho2::conformance)
 endif()

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "ho2/ad/ops.hpp"
-#include "ho2/inference/option_sampling.hpp"
+#include "ho2/options/option_sampling.hpp"
 
 namespace ho2 {
 

@@ -1,7 +1,7 @@
 #pragma once
 // GaussianPolicy: the flat MPO policy, one diagonal Gaussian (K = 1) with state-dependent mean and scale; no
 // controller, no terminations (docs/algorithm.md, "MPO update").
-#include "ho2/policy/network_policy_head.hpp"
+#include "ho2/options/network_policy_head.hpp"
 #include "ho2/settings.hpp"
 
 namespace ho2 {

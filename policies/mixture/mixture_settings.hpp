@@ -1,6 +1,6 @@
 #pragma once
-// The settings table of the mixture policy head (shared entries: ho2/policy/network_settings.hpp).
-#include "ho2/policy/network_settings.hpp"
+// The settings table of the mixture policy head (shared entries: ho2/options/network_settings.hpp).
+#include "ho2/options/network_settings.hpp"
 
 namespace ho2 {
 

@@ -1,6 +1,6 @@
 #include "options_policy.hpp"
 
-#include "ho2/policy/network_settings.hpp"
+#include "ho2/options/network_settings.hpp"
 
 namespace ho2 {
 

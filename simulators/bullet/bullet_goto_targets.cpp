@@ -115,7 +115,7 @@ StepResult BulletGotoTargets::step(std::span<const float> action, std::span<floa
   const auto points = std::span(reach_points_).first(body.reach_point_count());
   body.write_reach_points(points);
   StepResult result;
-  // Reaching the target pays every step and never ends the episode (ho2/sim/goto_targets.hpp).
+  // Reaching the target pays every step and never ends the episode (ho2/tasks/goto_targets.hpp).
   result.success = write_goto_rewards(layout_, config_.geometry.target_half_size, points, task_, rewards);
   result.truncated = steps_ >= config_.max_episode_steps;
   running_ = !result.truncated;

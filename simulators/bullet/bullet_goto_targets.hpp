@@ -3,7 +3,7 @@
 // the one of three targets that the task index selects. Observation groups, sizes,
 // slot meanings, action semantics, reward and success are those of the MuJoCo
 // plugin (simulators/mujoco/README.md), with the backend-independent part shared
-// through ho2/sim/goto_targets.hpp, so a policy config runs on either backend by
+// through ho2/tasks/goto_targets.hpp, so a policy config runs on either backend by
 // changing the simulator plugin's name.
 #include <array>
 #include <cstdint>
@@ -14,7 +14,7 @@
 #include "bullet_scene.hpp"
 #include "ho2/env_spec.hpp"
 #include "ho2/settings.hpp"
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 #include "ho2/simulator.hpp"
 
 namespace ho2 {

@@ -4,7 +4,7 @@
 
 #include "bullet_goto_targets.hpp"
 #include "ho2/register.hpp"
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 
 namespace {
 

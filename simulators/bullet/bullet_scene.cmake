@@ -28,6 +28,6 @@ target_include_directories(ho2_bullet_scene PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 target_include_directories(ho2_bullet_scene SYSTEM PUBLIC ${HO2_BULLET_INCLUDE_DIR})
 target_compile_definitions(ho2_bullet_scene PUBLIC BT_USE_DOUBLE_PRECISION)
 target_compile_features(ho2_bullet_scene PUBLIC cxx_std_20)
-# The framework only for its headers (ho2/sim/goto_targets.hpp's PlanarPoint).
-target_link_libraries(ho2_bullet_scene PUBLIC ho2_framework
+# The framework and the task library for their headers (ho2/tasks/goto_targets.hpp's PlanarPoint).
+target_link_libraries(ho2_bullet_scene PUBLIC ho2_framework ho2_tasks
   ${HO2_BULLET_BulletDynamics_LIBRARY} ${HO2_BULLET_BulletCollision_LIBRARY} ${HO2_BULLET_LinearMath_LIBRARY})

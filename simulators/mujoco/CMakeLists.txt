@@ -11,7 +11,7 @@ add_library(mujoco_objects OBJECT
 set_target_properties(mujoco_objects PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(mujoco_objects PUBLIC ho2_framework mujoco::mujoco)
+target_link_libraries(mujoco_objects PUBLIC ho2_framework ho2_tasks mujoco::mujoco)
 target_include_directories(mujoco_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Where the plugin looks for its MJCF files (the model_dir setting overrides both).
 target_compile_definitions(mujoco_objects PRIVATE
@@ -21,7 +21,7 @@ install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ho2/mujoco/models
 
 ho2_add_plugin(mujoco
   SOURCES $<TARGET_OBJECTS:mujoco_objects>
-  LIBS mujoco::mujoco
+  LIBS mujoco::mujoco ho2::tasks
   CONFORMANCE
     "task=goto_targets,body=ball"
     "task=goto_targets,body=ant"
@@ -38,5 +38,5 @@ file(GLOB mujoco_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test
 foreach(test_source ${mujoco_test_sources})
   get_filename_component(test_stem ${test_source} NAME_WE)
   ho2_add_test(NAME mujoco_${test_stem} SOURCES ${test_source} $<TARGET_OBJECTS:mujoco_objects>
-               LIBS mujoco_objects LABELS mujoco)
+               LIBS mujoco_objects ho2::conformance LABELS mujoco)
 endforeach()

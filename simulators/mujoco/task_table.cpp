@@ -10,7 +10,7 @@
 #include <string_view>
 
 #include "ho2/register.hpp"
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 #include "mujoco_simulator.hpp"
 #include "tasks/ball_in_cup.hpp"
 #include "tasks/goto_targets.hpp"

@@ -95,7 +95,7 @@ StepResult PointMass::step(std::span<const float> action, std::span<float> obser
 
   const PlanarPoint body{position_[0], position_[1]};
   StepResult result;
-  // Reaching the target pays every step and never ends the episode (ho2/sim/goto_targets.hpp).
+  // Reaching the target pays every step and never ends the episode (ho2/tasks/goto_targets.hpp).
   result.success = write_goto_rewards(layout_, config_.geometry.target_half_size, std::span(&body, 1), task_, rewards);
   result.truncated = steps_ >= config_.max_episode_steps;
   running_ = !result.truncated;

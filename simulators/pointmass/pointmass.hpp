@@ -15,14 +15,14 @@
 //
 // Observation (16 floats): "proprio" 4 = velocity in the heading frame (forward,
 // left; m/s), cos(yaw), sin(yaw) (no position); "targets" 9; "task" 3 (see
-// ho2/sim/goto_targets.hpp).
+// ho2/tasks/goto_targets.hpp).
 #include <array>
 #include <cstdint>
 #include <span>
 
 #include "ho2/env_spec.hpp"
 #include "ho2/settings.hpp"
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 #include "ho2/simulator.hpp"
 
 namespace ho2 {

@@ -3,7 +3,7 @@
 #include <array>
 
 #include "ho2/register.hpp"
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 #include "pointmass.hpp"
 
 namespace {

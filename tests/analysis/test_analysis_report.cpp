@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "ho2/analysis/analysis_report.hpp"
 
 namespace fs = std::filesystem;
@@ -65,9 +67,9 @@ TEST_CASE("scenario: body, information asymmetry from the group lists, limited s
 
 TEST_CASE("analysis.json round trip keeps every field, undefined scores as null") {
   const AnalysisReport r = report("run-a", {"ball", true, false}, 0.5623, std::nullopt);
-  const Json j = report_json(r);
-  CHECK(j["cluster_score"]["actions"].is_null());
-  const AnalysisReport back = report_from_json(Json::parse(j.dump()));
+  const std::string text = report_json(r);
+  CHECK(nlohmann::json::parse(text).at("cluster_score").at("actions").is_null());
+  const AnalysisReport back = report_from_json(text);
   CHECK(back.run == r.run);
   CHECK(back.checkpoint == r.checkpoint);
   CHECK(back.scenario == r.scenario);
@@ -79,10 +81,11 @@ TEST_CASE("analysis.json round trip keeps every field, undefined scores as null"
   CHECK(back.analysis.tasks.groups == r.analysis.tasks.groups);
   CHECK(back.analysis.plot_options == r.analysis.plot_options);
   CHECK(back.settings.task_groups == r.settings.task_groups);
-  CHECK_THROWS_AS(report_from_json(Json::parse("{\"run\": \"x\"}")), JsonError);
-  CHECK_THROWS_AS(Json::parse("{\"a\": [1, 2"), JsonError);
-  CHECK(Json(std::int64_t{12345678901}).dump() == "12345678901\n");  // counts stay exact
-  CHECK(Json::parse("[\"a\\\"b\", -1.5e-3, true, null]").dump() == "[\"a\\\"b\", -0.0015, true, null]\n");
+  CHECK_THROWS_AS(report_from_json("{\"run\": \"x\"}"), JsonError);  // fields missing
+  CHECK_THROWS_AS(report_from_json("{\"a\": [1, 2"), JsonError);      // not JSON
+  AnalysisReport big = r;  // counts stay exact
+  big.env_steps = 12345678901;
+  CHECK(report_from_json(report_json(big)).env_steps == 12345678901);
 }
 
 TEST_CASE("compare: one row per scenario in Table 2 order, mean and sample std over seeds") {
@@ -105,7 +108,6 @@ TEST_CASE("compare: one row per scenario in Table 2 order, mean and sample std o
   const std::string md = comparison_markdown(rows);
   CHECK(md.find("| Regular | ball | With IA | 3 | 2.000 ± 1.000 | 0.250 ± 0.000 | 0.200 ± 0.141 |") != std::string::npos);
   CHECK(md.find("| Limited Switches | ant | No IA | 1 | 2.000 | 0.250 | 0.200 | -0.500 | 0.125 |") != std::string::npos);
-  const Json j = comparison_json(rows);
-  CHECK(j["scenarios"].as_array().size() == 3);
+  CHECK(nlohmann::json::parse(comparison_json(rows)).at("scenarios").size() == 3);
   CHECK(report_markdown(reports[2]).find("| n/a |") != std::string::npos);
 }

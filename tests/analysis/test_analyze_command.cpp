@@ -11,10 +11,9 @@
 #include <sstream>
 #include <string>
 
-#include "ho2/analysis/json.hpp"
+#include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
-using namespace ho2;
 
 namespace {
 
@@ -45,10 +44,10 @@ fs::path train_short(const std::string& name, int seed) {
   return dir;
 }
 
-void check_score(const Json& score) {
+void check_score(const nlohmann::json& score) {
   if (score.is_null()) return;  // undefined: a single option was used
-  CHECK(score.as_number() >= -1.0);
-  CHECK(score.as_number() <= 1.0);
+  CHECK(score.get<double>() >= -1.0);
+  CHECK(score.get<double>() <= 1.0);
 }
 
 }  // namespace
@@ -59,31 +58,31 @@ TEST_CASE("ho2 analyze writes analysis.json, analysis.md and analysis.svg; --com
   const fs::path a = train_short("seed1", 1);
   REQUIRE(run("analyze " + a.string() + " --episodes 2 --max-points 300 --tsne-iterations 300") == 0);
 
-  const Json j = Json::parse(read(a / "analysis.json"));
-  CHECK(j["run"].as_string() == "seed1");
-  CHECK(j["checkpoint"].as_string() == "ckpt-000000000300.ho2ckpt");
-  CHECK(j["episodes_per_task"].as_number() == 2);
-  CHECK(j["episodes"].as_number() == 6);  // 2 per task, 3 tasks
-  CHECK(j["scenario"]["body"].as_string() == "pointmass");
-  CHECK_FALSE(j["scenario"]["information_asymmetry"].as_bool());
-  CHECK_FALSE(j["scenario"]["limited_switches"].as_bool());
-  const int k = static_cast<int>(j["num_options"].as_number());
+  nlohmann::json j = nlohmann::json::parse(read(a / "analysis.json"));
+  CHECK(j["run"].get<std::string>() == "seed1");
+  CHECK(j["checkpoint"].get<std::string>() == "ckpt-000000000300.ho2ckpt");
+  CHECK(j["episodes_per_task"].get<double>() == 2);
+  CHECK(j["episodes"].get<double>() == 6);  // 2 per task, 3 tasks
+  CHECK(j["scenario"]["body"].get<std::string>() == "pointmass");
+  CHECK_FALSE(j["scenario"]["information_asymmetry"].get<bool>());
+  CHECK_FALSE(j["scenario"]["limited_switches"].get<bool>());
+  const int k = static_cast<int>(j["num_options"].get<double>());
   CHECK(k == 3);
   double steps = 0;
-  for (const Json& c : j["option_histogram"].as_array()) steps += c.as_number();
-  CHECK(j["option_histogram"].as_array().size() == 3);
-  CHECK(steps == j["steps"].as_number());
-  CHECK(j["option_entropy"].as_number() >= 0.0);
-  CHECK(j["option_entropy"].as_number() <= std::log(3.0) + 1e-9);
-  CHECK(j["switch_rate"].as_number() >= 0.0);
-  CHECK(j["switch_rate"].as_number() <= 1.0);
+  for (const nlohmann::json& c : j["option_histogram"]) steps += c.get<double>();
+  CHECK(j["option_histogram"].size() == 3);
+  CHECK(steps == j["steps"].get<double>());
+  CHECK(j["option_entropy"].get<double>() >= 0.0);
+  CHECK(j["option_entropy"].get<double>() <= std::log(3.0) + 1e-9);
+  CHECK(j["switch_rate"].get<double>() >= 0.0);
+  CHECK(j["switch_rate"].get<double>() <= 1.0);
   for (const char* space : {"actions", "states", "tasks"}) {
     check_score(j["cluster_score"][space]);
-    CHECK(j["spaces"][space]["points"].as_array().size() == std::min<std::size_t>(300, static_cast<std::size_t>(steps)));
+    CHECK(j["spaces"][space]["points"].size() == std::min<std::size_t>(300, static_cast<std::size_t>(steps)));
   }
-  CHECK(j["spaces"]["actions"]["projection"].as_string() == "none");  // the point mass acts in 2-D
-  CHECK(j["spaces"]["tasks"]["projection"].as_string() == "t-SNE");
-  CHECK(j["plot_options"].as_array().size() == j["spaces"]["states"]["points"].as_array().size());
+  CHECK(j["spaces"]["actions"]["projection"].get<std::string>() == "none");  // the point mass acts in 2-D
+  CHECK(j["spaces"]["tasks"]["projection"].get<std::string>() == "t-SNE");
+  CHECK(j["plot_options"].size() == j["spaces"]["states"]["points"].size());
   CHECK(read(a / "analysis.md").find("| Regular | pointmass | No IA | 1 |") != std::string::npos);
   CHECK(read(a / "analysis.svg").rfind("<svg", 0) == 0);
 
@@ -91,7 +90,7 @@ TEST_CASE("ho2 analyze writes analysis.json, analysis.md and analysis.svg; --com
   const fs::path ckpt = a / "checkpoints" / "ckpt-000000000300.ho2ckpt";
   REQUIRE(run("analyze " + ckpt.string() + " --episodes 1 --max-points 50 --tsne-iterations 50 --out " +
               (kRoot / "from_file").string()) == 0);
-  CHECK(Json::parse(read(kRoot / "from_file" / "analysis.json"))["episodes"].as_number() == 3);
+  CHECK(nlohmann::json::parse(read(kRoot / "from_file" / "analysis.json"))["episodes"].get<double>() == 3);
 
   // --compare: seed1 has its analysis.json (read back), seed2 has none (analysed).
   const fs::path b = train_short("seed2", 2);
@@ -105,9 +104,9 @@ TEST_CASE("ho2 analyze writes analysis.json, analysis.md and analysis.svg; --com
         std::string::npos);
   CHECK(md.find("| Regular | pointmass | No IA | 2 |") != std::string::npos);
   CHECK(md.find("±") != std::string::npos);
-  const Json cmp = Json::parse(read(kRoot / "cmp" / "comparison.json"));
-  REQUIRE(cmp["scenarios"].as_array().size() == 1);
-  CHECK(cmp["scenarios"].as_array()[0]["option_entropy"]["count"].as_number() == 2);
+  nlohmann::json cmp = nlohmann::json::parse(read(kRoot / "cmp" / "comparison.json"));
+  REQUIRE(cmp["scenarios"].size() == 1);
+  CHECK(cmp["scenarios"][0]["option_entropy"]["count"].get<double>() == 2);
   CHECK(read(kRoot / "cmp" / "comparison.svg").rfind("<svg", 0) == 0);
 
   // Without --out the table goes to stdout; a folder without checkpoints fails with 1.

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # `ho2 check` on a misspelled key exits 2 naming line, column and the suggestion;
+# names only the built simulator knows (observation groups, runner.tasks) are checked
+# by `ho2 check` at their place, and `ho2 train` stops on them before any run folder;
 # `ho2 plugins` lists the point mass and the template plugins; usage errors exit 2;
 # a broken plugin file exits 1 with a typed message; `describe` shows settings.
 set -uo pipefail
@@ -16,6 +18,22 @@ echo "$out" | grep -q "misspelled.toml:$line:1: experiment.sed: unknown setting 
   fail "check did not name line, column and suggestion: $out"
 
 "$ho2" check -q "$src/configs/pointmass.toml" || fail "check on a valid file failed"
+
+sed 's/^num_options = 3$/num_options = 3\noption_groups = ["proprio", "targes"]/' "$src/configs/pointmass.toml" > "$tmp/groups.toml"
+echo 'tasks = ["target_1", "target_7"]' >> "$tmp/groups.toml"
+out=$("$ho2" check -q "$tmp/groups.toml" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "check on an unknown observation group exited $rc, expected 2: $out"
+line=$(grep -n '^option_groups' "$tmp/groups.toml" | cut -d: -f1)
+echo "$out" | grep -q "groups.toml:$line:17: policy.option_groups: 'targes' is not an observation group of simulator 'pointmass' (proprio, targets, task) (did you mean 'targets'?)" ||
+  fail "check did not place the unknown group: $out"
+line=$(grep -n '^tasks' "$tmp/groups.toml" | cut -d: -f1)
+echo "$out" | grep -q "groups.toml:$line:9: runner.tasks: 'target_7' is not a task of simulator 'pointmass'" ||
+  fail "check did not place the unknown task: $out"
+echo "$out" | grep -q "2 errors" || fail "check did not report both errors: $out"
+"$ho2" check -q --schema-only "$tmp/groups.toml" || fail "--schema-only judged the simulator's names"
+out=$("$ho2" train "$tmp/groups.toml" --out "$tmp/run" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "train on an unknown observation group exited $rc, expected 2: $out"
+[ ! -e "$tmp/run" ] || fail "train created the run folder of an experiment that does not build"
 
 out=$("$ho2" plugins 2>&1) || fail "plugins failed: $out"
 for p in pointmass template_simulator template_policy template_inference template_optimizer; do

@@ -6,8 +6,8 @@
 
 #include "ho2/ad/ops.hpp"
 #include "ho2/conformance.hpp"
-#include "ho2/inference/option_sampling.hpp"
-#include "ho2/inference/segment_filter.hpp"
+#include "ho2/options/option_sampling.hpp"
+#include "ho2/options/segment_filter.hpp"
 
 namespace ho2 {
 namespace {

@@ -8,7 +8,7 @@
 #include "../ad/gradcheck.hpp"
 #include "brute_force.hpp"
 #include "ho2/ad/ops.hpp"
-#include "ho2/policy/option_math.hpp"
+#include "ho2/options/option_math.hpp"
 
 namespace ho2 {
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <array>
 
-#include "ho2/inference/option_sampling.hpp"
+#include "ho2/options/option_sampling.hpp"
 
 namespace ho2 {
 

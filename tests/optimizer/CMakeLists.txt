@@ -1,1 +1,1 @@
-ho2_add_test(NAME test_optimizer_conformance SOURCES test_optimizer_conformance.cpp)
+ho2_add_test(NAME test_optimizer_conformance SOURCES test_optimizer_conformance.cpp LIBS ho2::conformance)

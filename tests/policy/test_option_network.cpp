@@ -4,8 +4,8 @@
 
 #include "ho2/experiment_config.hpp"
 #include "ho2/plugin_loader.hpp"
-#include "ho2/policy/network_settings.hpp"
-#include "ho2/policy/option_network.hpp"
+#include "ho2/options/network_settings.hpp"
+#include "ho2/options/option_network.hpp"
 
 namespace ho2 {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "ho2/ad/ops.hpp"
 #include "ho2/conformance.hpp"
-#include "ho2/policy/network_policy_head.hpp"
+#include "ho2/options/network_policy_head.hpp"
 
 namespace ho2 {
 namespace {

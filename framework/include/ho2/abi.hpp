@@ -14,7 +14,9 @@ namespace ho2 {
 // layout changes.
 // 4: Optimizer::metric_info
 // 5: build fingerprint in the manifest
-inline constexpr std::uint32_t kAbiVersion = 5;
+// 6: the tape's extension types public (TapeNode, BackwardFn); option machinery,
+//    task logic and conformance suites in libraries of their own
+inline constexpr std::uint32_t kAbiVersion = 6;
 inline constexpr std::uint32_t kManifestMagic = 0x484F3250u;  // "HO2P"
 
 enum class PluginKind : std::uint32_t { Simulator = 0, PolicyHead = 1, InferenceEngine = 2, Optimizer = 3 };
@@ -36,7 +38,9 @@ enum class SettingType : std::uint32_t { Bool, Int, Float, String, IntList, Floa
 // "\"elu\"", "true"); nullptr marks a required setting. `min`/`max` bound numbers
 // (and every element of numeric lists), inclusive; min >= max means unbounded.
 // `choices` is a '|'-separated list of the allowed strings (for string lists: of
-// each element), or nullptr.
+// each element), or nullptr; "@observation_groups" or "@tasks" instead: each string
+// names an observation group or a task of the experiment's simulator, checked once
+// the simulator is built.
 struct SettingSpec {
   const char* name;
   SettingType type;

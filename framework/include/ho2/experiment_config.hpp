@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "ho2/env_spec.hpp"
 #include "ho2/errors.hpp"
 #include "ho2/plugin_loader.hpp"
 #include "ho2/settings.hpp"
@@ -49,9 +50,14 @@ struct ExperimentConfig {
   Settings runner;
   Settings transfer;  // from, reuse, fine_tune (ho2/runtime/transfer.hpp)
   std::shared_ptr<PluginRegistry> registry;  // the plugins the sections were checked against
+  // Where each setting the file (or --set) gave was written, by dotted key.
+  std::map<std::string, ConfigDiagnostic> places;
 
   // The fully resolved experiment (every default filled in), as TOML.
   std::string resolved_toml() const;
+  // A diagnostic about `key` at the place it was written (the file, without a line,
+  // for a default).
+  ConfigDiagnostic diagnostic(const std::string& key, std::string message) const;
 };
 
 // Reads, overrides and validates an experiment file. `overrides` are
@@ -63,6 +69,11 @@ ExperimentConfig load_experiment(const std::filesystem::path& file, const std::v
 // names it in diagnostics and anchors relative plugin paths.
 ExperimentConfig load_experiment_text(const std::string& toml, const std::filesystem::path& source,
                                       const std::vector<std::string>& overrides = {});
+
+// Checks the settings that name observation groups or tasks (SettingRef) against the
+// built simulator's spec: every name must exist, none twice. Throws ConfigError with
+// every problem at its place in the file.
+void check_simulator_references(const ExperimentConfig& config, const EnvSpec& env);
 
 // Validates "key=value" strings against one schema (for `ho2 conformance --set`);
 // throws ConfigError.

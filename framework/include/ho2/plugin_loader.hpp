@@ -27,6 +27,11 @@ class Optimizer;
 struct OptimizerContext;
 
 // A declared setting, copied out of the plugin's descriptor.
+// What a setting's strings name when the simulator decides which are valid (a
+// SettingSpec's choices "@observation_groups" or "@tasks"); checked once the
+// simulator is built (check_simulator_references in ho2/experiment_config.hpp).
+enum class SettingRef { None, ObservationGroups, Tasks };
+
 struct SettingInfo {
   std::string name;
   SettingType type = SettingType::Float;
@@ -36,6 +41,7 @@ struct SettingInfo {
   double max = 0;
   std::string meaning;
   std::vector<std::string> choices;  // empty: any value
+  SettingRef refers_to = SettingRef::None;
 };
 using SettingSchema = std::vector<SettingInfo>;
 

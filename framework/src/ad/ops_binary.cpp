@@ -36,7 +36,7 @@ template <class Op, class T>
 void broadcast_apply(const MatrixT<T>& a, const MatrixT<T>& b, MatrixT<T>& out) {
   const Index rows = out.rows(), cols = out.cols();
   if (a.rows() == rows && a.cols() == cols && b.rows() == rows && b.cols() == cols) {
-    detail::parallel_rows(rows, cols, [&](Index s, Index c) {
+    parallel_rows(rows, cols, [&](Index s, Index c) {
       out.middleRows(s, c).array() = Op::f(a.middleRows(s, c).array(), b.middleRows(s, c).array());
     });
     return;
@@ -76,7 +76,7 @@ bool same_shape(const MatrixT<T>& a, const MatrixT<T>& b) {
 
 template <class T>
 void add_sub_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const T sign_b = n.s0;
   if (tape.node(n.inputs[0]).requires_grad) accumulate_reduced(n.grad, tape.grad_buffer(n.inputs[0]), T(1));
   if (tape.node(n.inputs[1]).requires_grad) accumulate_reduced(n.grad, tape.grad_buffer(n.inputs[1]), sign_b);
@@ -85,14 +85,14 @@ void add_sub_backward(BasicTape<T>& tape, int id) {
 // d(a*b)/da = b, d(a*b)/db = a.
 template <class T>
 void mul_backward(BasicTape<T>& tape, int id) {
-  detail::Node<T>& n = tape.node(id);
+  TapeNode<T>& n = tape.node(id);
   for (int k = 0; k < 2; ++k) {
     const int in = n.inputs[k];
     if (!tape.node(in).requires_grad) continue;
     const MatrixT<T>& other = tape.value(n.inputs[1 - k]);
     MatrixT<T>& acc = tape.grad_buffer(in);
     if (same_shape(acc, n.grad) && same_shape(other, n.grad)) {
-      detail::parallel_rows(acc.rows(), acc.cols(), [&](Index s, Index c) {
+      parallel_rows(acc.rows(), acc.cols(), [&](Index s, Index c) {
         acc.middleRows(s, c).array() += n.grad.middleRows(s, c).array() * other.middleRows(s, c).array();
       });
     } else {
@@ -106,7 +106,7 @@ void mul_backward(BasicTape<T>& tape, int id) {
 // d(a/b)/da = 1/b, d(a/b)/db = -(a/b)/b.
 template <class T>
 void div_backward(BasicTape<T>& tape, int id) {
-  detail::Node<T>& n = tape.node(id);
+  TapeNode<T>& n = tape.node(id);
   const MatrixT<T>& b = tape.value(n.inputs[1]);
   n.aux.resize(n.grad.rows(), n.grad.cols());
   if (tape.node(n.inputs[0]).requires_grad) {
@@ -122,14 +122,14 @@ void div_backward(BasicTape<T>& tape, int id) {
 }
 
 template <class Op, class T>
-BasicVar<T> binary(BasicVar<T> a, BasicVar<T> b, detail::BackwardFn<T> fn, const char* name, T s0) {
+BasicVar<T> binary(BasicVar<T> a, BasicVar<T> b, BackwardFn<T> fn, const char* name, T s0) {
   BasicTape<T>& tape = *a.tape;
   if (b.tape != a.tape) throw std::invalid_argument(std::string("ad: ") + name + ": Vars on different tapes");
   const MatrixT<T>& av = tape.value(a.id);
   const MatrixT<T>& bv = tape.value(b.id);
   const Index rows = broadcast_dim(av.rows(), bv.rows(), name);
   const Index cols = broadcast_dim(av.cols(), bv.cols(), name);
-  detail::Node<T>& n = tape.push_node(fn, {a.id, b.id});
+  TapeNode<T>& n = tape.push_node(fn, {a.id, b.id});
   n.s0 = s0;
   n.value.resize(rows, cols);
   broadcast_apply<Op>(av, bv, n.value);

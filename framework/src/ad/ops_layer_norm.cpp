@@ -23,12 +23,12 @@ using Eigen::Index;
 //   dx = rstd * (dxhat - mean(dxhat) - xhat * mean(dxhat * xhat)).
 template <class T>
 void layer_norm_backward(BasicTape<T>& tape, int id) {
-  detail::Node<T>& n = tape.node(id);
+  TapeNode<T>& n = tape.node(id);
   const int x = n.inputs[0], gain = n.inputs[1], bias = n.inputs[2];
   const MatrixT<T>& xhat = n.aux;
   if (n.i0 != 0) {
     n.aux3.resize(n.grad.rows(), n.grad.cols());
-    detail::parallel_rows(n.grad.rows(), n.grad.cols(), [&](Index s, Index c) {
+    parallel_rows(n.grad.rows(), n.grad.cols(), [&](Index s, Index c) {
       n.aux3.middleRows(s, c).array() =
           n.grad.middleRows(s, c).array() * (T(1) - n.value.middleRows(s, c).array().square());
     });
@@ -41,7 +41,7 @@ void layer_norm_backward(BasicTape<T>& tape, int id) {
   MatrixT<T>& gx = tape.grad_buffer(x, first);
   const auto g_row = tape.value(gain).row(0).array();
   const T inv_cols = T(1) / static_cast<T>(xhat.cols());
-  detail::parallel_rows(xhat.rows(), xhat.cols(), [&](Index s, Index c) {
+  parallel_rows(xhat.rows(), xhat.cols(), [&](Index s, Index c) {
     for (Index i = s; i < s + c; ++i) {
       const auto dxhat = dy.row(i).array() * g_row;
       const T mean_d = dxhat.sum() * inv_cols;
@@ -180,7 +180,7 @@ BasicVar<T> layer_norm_node(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, T
   const MatrixT<T>& bv = tape.value(bias.id);
   if (gv.rows() != 1 || gv.cols() != xv.cols() || bv.rows() != 1 || bv.cols() != xv.cols())
     throw std::invalid_argument("ad: layer_norm: gain and bias must be 1 x cols(x)");
-  detail::Node<T>& n = tape.push_node(&layer_norm_backward<T>, {x.id, gain.id, bias.id});
+  TapeNode<T>& n = tape.push_node(&layer_norm_backward<T>, {x.id, gain.id, bias.id});
   n.i0 = then_tanh ? 1 : 0;
   n.value.resize(xv.rows(), xv.cols());
   // aux2 row i: [rstd (read by the backward), mean]; aux = xhat, kept only when a
@@ -190,7 +190,7 @@ BasicVar<T> layer_norm_node(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, T
   if (keep_xhat) n.aux.resize(xv.rows(), xv.cols());
   const LayerNormRows<T> rows{xv, gv, bv, eps, then_tanh};
   const Index cols = xv.cols();
-  detail::parallel_rows(xv.rows(), cols, [&](Index s, Index c) {
+  parallel_rows(xv.rows(), cols, [&](Index s, Index c) {
     // Statistics for the whole block first: consecutive rows' reduction chains then
     // overlap instead of each waiting on the row before.
     for (Index i = s; i < s + c; ++i) rows.statistics(i, n.aux2.data() + 2 * i);

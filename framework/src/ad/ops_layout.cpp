@@ -17,7 +17,7 @@ void require(bool ok, const char* message) {
 // index holds the starting column (or row) of each input block.
 template <class T>
 void concat_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const bool by_cols = n.i0 != 0;
   for (std::size_t k = 0; k < n.inputs.size(); ++k) {
     const int in = n.inputs[k];
@@ -41,7 +41,7 @@ BasicVar<T> concat(std::span<const BasicVar<T>> xs, bool by_cols) {
     (by_cols ? cols : rows) += by_cols ? x.cols() : x.rows();
   }
   (by_cols ? rows : cols) = fixed;
-  detail::Node<T>& n = tape.push_node(&concat_backward<T>, xs);
+  TapeNode<T>& n = tape.push_node(&concat_backward<T>, xs);
   n.i0 = by_cols ? 1 : 0;
   n.value.resize(rows, cols);
   Index offset = 0;
@@ -68,7 +68,7 @@ BasicVar<T> concat(std::span<const BasicVar<T>> xs, bool by_cols) {
 
 template <class T>
 void slice_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   if (!tape.node(n.inputs[0]).requires_grad) return;
   MatrixT<T>& g = tape.grad_buffer(n.inputs[0]);
   if (n.i1 != 0)
@@ -82,7 +82,7 @@ BasicVar<T> slice(BasicVar<T> x, int begin, int count, bool by_cols) {
   BasicTape<T>& tape = *x.tape;
   const int extent = by_cols ? x.cols() : x.rows();
   require(begin >= 0 && count >= 0 && begin + count <= extent, by_cols ? "slice_cols: range out of bounds" : "slice_rows: range out of bounds");
-  detail::Node<T>& n = tape.push_node(&slice_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&slice_backward<T>, {x.id});
   n.i0 = begin;
   n.i1 = by_cols ? 1 : 0;
   const MatrixT<T>& v = tape.value(x.id);
@@ -96,7 +96,7 @@ BasicVar<T> slice(BasicVar<T> x, int begin, int count, bool by_cols) {
 // Row-major storage: a reshape is the same buffer read with another shape.
 template <class T>
 void reshape_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   if (!tape.node(n.inputs[0]).requires_grad) return;
   MatrixT<T>& g = tape.grad_buffer(n.inputs[0]);
   Eigen::Map<MatrixT<T>>(g.data(), n.grad.rows(), n.grad.cols()) += n.grad;
@@ -104,7 +104,7 @@ void reshape_backward(BasicTape<T>& tape, int id) {
 
 template <class T>
 void gather_rows_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   if (!tape.node(n.inputs[0]).requires_grad) return;
   MatrixT<T>& g = tape.grad_buffer(n.inputs[0]);
   for (std::size_t i = 0; i < n.index.size(); ++i) g.row(n.index[i]) += n.grad.row(static_cast<Index>(i));
@@ -112,7 +112,7 @@ void gather_rows_backward(BasicTape<T>& tape, int id) {
 
 template <class T>
 void gather_entries_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   if (!tape.node(n.inputs[0]).requires_grad) return;
   MatrixT<T>& g = tape.grad_buffer(n.inputs[0]);
   for (std::size_t i = 0; i < n.index.size(); ++i) g(static_cast<Index>(i), n.index[i]) += n.grad(static_cast<Index>(i), 0);
@@ -159,7 +159,7 @@ BasicVar<T> reshape(BasicVar<T> x, int rows, int cols) {
   BasicTape<T>& tape = *x.tape;
   const MatrixT<T>& v = tape.value(x.id);
   require(rows >= 0 && cols >= 0 && Index(rows) * cols == v.size(), "reshape: entry count differs");
-  detail::Node<T>& n = tape.push_node(&reshape_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&reshape_backward<T>, {x.id});
   n.value = Eigen::Map<const MatrixT<T>>(v.data(), rows, cols);
   return tape.last();
 }
@@ -169,7 +169,7 @@ BasicVar<T> gather_rows(BasicVar<T> x, std::span<const int> index) {
   BasicTape<T>& tape = *x.tape;
   const MatrixT<T>& v = tape.value(x.id);
   for (int i : index) require(i >= 0 && i < v.rows(), "gather_rows: index out of range");
-  detail::Node<T>& n = tape.push_node(&gather_rows_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&gather_rows_backward<T>, {x.id});
   n.index.assign(index.begin(), index.end());
   n.value.resize(static_cast<Index>(index.size()), v.cols());
   for (std::size_t i = 0; i < index.size(); ++i) n.value.row(static_cast<Index>(i)) = v.row(index[i]);
@@ -182,7 +182,7 @@ BasicVar<T> gather_entries(BasicVar<T> x, std::span<const int> index) {
   const MatrixT<T>& v = tape.value(x.id);
   require(static_cast<Index>(index.size()) == v.rows(), "gather_entries: one index per row needed");
   for (int i : index) require(i >= 0 && i < v.cols(), "gather_entries: index out of range");
-  detail::Node<T>& n = tape.push_node(&gather_entries_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&gather_entries_backward<T>, {x.id});
   n.index.assign(index.begin(), index.end());
   n.value.resize(v.rows(), 1);
   for (Index i = 0; i < v.rows(); ++i) n.value(i, 0) = v(i, index[static_cast<std::size_t>(i)]);
@@ -198,7 +198,7 @@ template <class T>
 BasicVar<T> one_hot(BasicTape<T>& tape, std::span<const int> index, int classes) {
   for (int i : index)
     if (i < 0 || i >= classes) throw std::invalid_argument("ad: one_hot: index out of range");
-  detail::Node<T>& n = tape.push_node(nullptr, {});
+  TapeNode<T>& n = tape.push_node(nullptr, {});
   n.value.setZero(static_cast<Eigen::Index>(index.size()), classes);
   for (std::size_t r = 0; r < index.size(); ++r) n.value(static_cast<Eigen::Index>(r), index[r]) = T(1);
   return tape.last();

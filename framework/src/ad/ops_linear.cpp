@@ -16,7 +16,7 @@ using detail::view;
 // Gradients of y = a b (inputs 0 and 1 of node n) for the gradient g at y:
 // da += g b^T, db += a^T g.
 template <class T>
-void product_backward(BasicTape<T>& tape, const detail::Node<T>& n, const MatrixT<T>& g) {
+void product_backward(BasicTape<T>& tape, const TapeNode<T>& n, const MatrixT<T>& g) {
   const int a = n.inputs[0], b = n.inputs[1];
   bool first = false;
   if (tape.node(a).requires_grad) {
@@ -31,17 +31,17 @@ void product_backward(BasicTape<T>& tape, const detail::Node<T>& n, const Matrix
 
 template <class T>
 void matmul_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   product_backward(tape, n, n.grad);
 }
 
 template <class T>
 void add_bias_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const int x = n.inputs[0], b = n.inputs[1];
   if (tape.node(x).requires_grad) {
     MatrixT<T>& gx = tape.grad_buffer(x);
-    detail::parallel_rows(gx.rows(), gx.cols(), [&](Eigen::Index s, Eigen::Index c) {
+    parallel_rows(gx.rows(), gx.cols(), [&](Eigen::Index s, Eigen::Index c) {
       gx.middleRows(s, c) += n.grad.middleRows(s, c);
     });
   }
@@ -63,7 +63,7 @@ void bias_backward(BasicTape<T>& tape, int b, const MatrixT<T>& g) {
 // Gradients of y = x W + b: dx = g W^T, dW = x^T g, db as bias_backward.
 template <class T>
 void linear_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   product_backward(tape, n, n.grad);
   bias_backward(tape, n.inputs[2], n.grad);
 }
@@ -72,9 +72,9 @@ void linear_backward(BasicTape<T>& tape, int id) {
 // so the gradient at the pre-activation is g * (min(y, 0) + 1) (aux: that matrix).
 template <class T>
 void linear_elu_backward(BasicTape<T>& tape, int id) {
-  detail::Node<T>& n = tape.node(id);
+  TapeNode<T>& n = tape.node(id);
   n.aux.resize(n.grad.rows(), n.grad.cols());
-  detail::parallel_rows(n.grad.rows(), n.grad.cols(), [&](Eigen::Index s, Eigen::Index c) {
+  parallel_rows(n.grad.rows(), n.grad.cols(), [&](Eigen::Index s, Eigen::Index c) {
     n.aux.middleRows(s, c).array() =
         n.grad.middleRows(s, c).array() * (n.value.middleRows(s, c).array().min(T(0)) + T(1));
   });
@@ -84,7 +84,7 @@ void linear_elu_backward(BasicTape<T>& tape, int id) {
 
 template <class T>
 void transpose_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   if (tape.node(n.inputs[0]).requires_grad) tape.grad_buffer(n.inputs[0]) += n.grad.transpose();
 }
 
@@ -97,7 +97,7 @@ BasicVar<T> matmul(BasicVar<T> a, BasicVar<T> b) {
   const MatrixT<T>& av = tape.value(a.id);
   const MatrixT<T>& bv = tape.value(b.id);
   if (av.cols() != bv.rows()) throw std::invalid_argument("ad: matmul: inner dimensions differ");
-  detail::Node<T>& n = tape.push_node(&matmul_backward<T>, {a.id, b.id});
+  TapeNode<T>& n = tape.push_node(&matmul_backward<T>, {a.id, b.id});
   n.value.resize(av.rows(), bv.cols());
   detail::gemm(view(av), Op::kNone, view(bv), Op::kNone, view(n.value), false);
   return tape.last();
@@ -110,9 +110,9 @@ BasicVar<T> add_bias(BasicVar<T> x, BasicVar<T> b) {
   const MatrixT<T>& xv = tape.value(x.id);
   const MatrixT<T>& bv = tape.value(b.id);
   if (bv.rows() != 1 || bv.cols() != xv.cols()) throw std::invalid_argument("ad: add_bias: bias must be 1 x cols(x)");
-  detail::Node<T>& n = tape.push_node(&add_bias_backward<T>, {x.id, b.id});
+  TapeNode<T>& n = tape.push_node(&add_bias_backward<T>, {x.id, b.id});
   n.value.resize(xv.rows(), xv.cols());
-  detail::parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index s, Eigen::Index c) {
+  parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index s, Eigen::Index c) {
     n.value.middleRows(s, c) = xv.middleRows(s, c).rowwise() + bv.row(0);
   });
   return tape.last();
@@ -137,12 +137,12 @@ Eigen::Index checked_dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, const ch
 // x W + b, with the epilogue applied as the product is stored (one output pass).
 template <class T>
 BasicVar<T> dense(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, detail::Epilogue epilogue,
-                  detail::BackwardFn<T> backward, const char* name) {
+                  BackwardFn<T> backward, const char* name) {
   const Eigen::Index bias_stride = checked_dense(x, w, b, name);
   BasicTape<T>& tape = *x.tape;
   const MatrixT<T>& xv = tape.value(x.id);
   const MatrixT<T>& wv = tape.value(w.id);
-  detail::Node<T>& n = tape.push_node(backward, {x.id, w.id, b.id});
+  TapeNode<T>& n = tape.push_node(backward, {x.id, w.id, b.id});
   n.value.resize(xv.rows(), wv.cols());
   detail::gemm(view(xv), Op::kNone, view(wv), Op::kNone, view(n.value), false, tape.value(b.id).data(), epilogue,
                bias_stride);
@@ -182,7 +182,7 @@ BasicVar<T> linear_elu_head(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, BasicVa
     throw std::invalid_argument("ad: linear_elu_head: one head per row needed");
   for (int h : head)
     if (h < 0 || h >= heads) throw std::invalid_argument("ad: linear_elu_head: head index out of range");
-  detail::Node<T>& n = tape.push_node(nullptr, {x.id, w.id, b.id, head_weight.id, head_bias.id});
+  TapeNode<T>& n = tape.push_node(nullptr, {x.id, w.id, b.id, head_weight.id, head_bias.id});
   n.aux.resize(xv.rows(), wv.cols());  // the hidden layer's buffer; its final entries are not written
   n.value.resize(xv.rows(), 1);
   const detail::RowDot<T> dot{hw.data(), wv.cols(), hb.data(), heads > 1 ? head.data() : nullptr, n.value.data()};
@@ -194,7 +194,7 @@ BasicVar<T> linear_elu_head(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, BasicVa
 template <class T>
 BasicVar<T> transpose(BasicVar<T> x) {
   BasicTape<T>& tape = *x.tape;
-  detail::Node<T>& n = tape.push_node(&transpose_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&transpose_backward<T>, {x.id});
   n.value = tape.value(x.id).transpose();
   return tape.last();
 }

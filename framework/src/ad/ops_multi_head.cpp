@@ -31,7 +31,7 @@ detail::MatrixView<T> rows_of(MatrixT<T>& m, Index begin, Index count) {
 // order.
 template <class T>
 void multi_head_backward(BasicTape<T>& tape, int id) {
-  detail::Node<T>& n = tape.node(id);
+  TapeNode<T>& n = tape.node(id);
   const int x = n.inputs[0], w = n.inputs[1], b = n.inputs[2];
   const bool grouped = n.i1 != 0;
   const Index in = n.i0;
@@ -87,7 +87,7 @@ BasicVar<T> multi_head_linear(BasicVar<T> x, BasicVar<T> weight, BasicVar<T> bia
   for (int h : head)
     if (h < 0 || h >= heads) throw std::invalid_argument("ad: multi_head_linear: head index out of range");
 
-  detail::Node<T>& n = tape.push_node(&multi_head_backward<T>, {x.id, weight.id, bias.id});
+  TapeNode<T>& n = tape.push_node(&multi_head_backward<T>, {x.id, weight.id, bias.id});
   n.i0 = static_cast<int>(in);
   // Counting sort of rows by head.
   n.index2.assign(static_cast<std::size_t>(heads) + 1, 0);

@@ -9,7 +9,7 @@ enum Reduce : int { kAll = 0, kRows = 1, kCols = 2 };
 
 template <class T>
 void reduce_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const int in = n.inputs[0];
   if (!tape.node(in).requires_grad) return;
   MatrixT<T>& gx = tape.grad_buffer(in);
@@ -23,7 +23,7 @@ void reduce_backward(BasicTape<T>& tape, int id) {
 template <class T>
 BasicVar<T> reduce(BasicVar<T> x, int mode, bool average) {
   BasicTape<T>& tape = *x.tape;
-  detail::Node<T>& n = tape.push_node(&reduce_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&reduce_backward<T>, {x.id});
   const MatrixT<T>& xv = tape.value(x.id);
   n.i0 = mode;
   const Eigen::Index count = mode == kAll ? xv.size() : mode == kRows ? xv.rows() : xv.cols();

@@ -36,7 +36,7 @@ void lines_softmax(const X& x, S&& soft, L&& lse) {
 
 template <class T>
 void softmax_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const int in = n.inputs[0];
   if (!tape.node(in).requires_grad) return;
   MatrixT<T>& gx_m = tape.grad_buffer(in);
@@ -60,7 +60,7 @@ void softmax_backward(BasicTape<T>& tape, int id) {
 template <class T>
 BasicVar<T> softmax_family(BasicVar<T> x, Axis axis, int kind) {
   BasicTape<T>& tape = *x.tape;
-  detail::Node<T>& n = tape.push_node(&softmax_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&softmax_backward<T>, {x.id});
   const MatrixT<T>& xv = tape.value(x.id);
   const bool rows_axis = axis == Axis::Rows;
   n.i0 = kind;

@@ -70,13 +70,13 @@ struct SqrtOp {
 
 template <class T, class Op>
 void unary_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const int in = n.inputs[0];
   if (!tape.node(in).requires_grad) return;
   const MatrixT<T>& x = tape.value(in);
   bool first = false;
   MatrixT<T>& gx = tape.grad_buffer(in, first);
-  detail::parallel_rows(x.rows(), x.cols(), [&](Eigen::Index b, Eigen::Index c) {
+  parallel_rows(x.rows(), x.cols(), [&](Eigen::Index b, Eigen::Index c) {
     const auto d = Op::df(x.middleRows(b, c).array(), n.value.middleRows(b, c).array(), n.grad.middleRows(b, c).array());
     if (first)
       gx.middleRows(b, c).array() = d;
@@ -88,10 +88,10 @@ void unary_backward(BasicTape<T>& tape, int id) {
 template <class T, class Op>
 BasicVar<T> unary(BasicVar<T> x) {
   BasicTape<T>& tape = *x.tape;
-  detail::Node<T>& n = tape.push_node(&unary_backward<T, Op>, {x.id});
+  TapeNode<T>& n = tape.push_node(&unary_backward<T, Op>, {x.id});
   const MatrixT<T>& xv = tape.value(x.id);
   n.value.resize(xv.rows(), xv.cols());
-  detail::parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index b, Eigen::Index c) {
+  parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index b, Eigen::Index c) {
     n.value.middleRows(b, c).array() = Op::f(xv.middleRows(b, c).array());
   });
   return tape.last();
@@ -99,11 +99,11 @@ BasicVar<T> unary(BasicVar<T> x) {
 
 template <class T>
 void affine_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const int in = n.inputs[0];
   if (!tape.node(in).requires_grad) return;
   MatrixT<T>& gx = tape.grad_buffer(in);
-  detail::parallel_rows(gx.rows(), gx.cols(), [&](Eigen::Index b, Eigen::Index c) {
+  parallel_rows(gx.rows(), gx.cols(), [&](Eigen::Index b, Eigen::Index c) {
     gx.middleRows(b, c) += n.s0 * n.grad.middleRows(b, c);
   });
 }
@@ -124,11 +124,11 @@ template <class T> BasicVar<T> sqrt(BasicVar<T> x) { return unary<T, SqrtOp>(x);
 template <class T>
 BasicVar<T> affine(BasicVar<T> x, ScalarOf<T> alpha, ScalarOf<T> beta) {
   BasicTape<T>& tape = *x.tape;
-  detail::Node<T>& n = tape.push_node(&affine_backward<T>, {x.id});
+  TapeNode<T>& n = tape.push_node(&affine_backward<T>, {x.id});
   n.s0 = alpha;
   const MatrixT<T>& xv = tape.value(x.id);
   n.value.resize(xv.rows(), xv.cols());
-  detail::parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index b, Eigen::Index c) {
+  parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index b, Eigen::Index c) {
     n.value.middleRows(b, c).array() = alpha * xv.middleRows(b, c).array() + beta;
   });
   return tape.last();

@@ -5,9 +5,9 @@
 namespace ho2 {
 
 template <class T>
-detail::Node<T>& BasicTape<T>::push_raw(detail::BackwardFn<T> fn) {
+TapeNode<T>& BasicTape<T>::push_raw(BackwardFn<T> fn) {
   if (static_cast<std::size_t>(size_) == nodes_.size()) nodes_.emplace_back();
-  detail::Node<T>& n = nodes_[static_cast<std::size_t>(size_++)];
+  TapeNode<T>& n = nodes_[static_cast<std::size_t>(size_++)];
   // Reset the bookkeeping only; matrices and vectors keep their storage.
   n.inputs.clear();
   n.index.clear();
@@ -23,8 +23,8 @@ detail::Node<T>& BasicTape<T>::push_raw(detail::BackwardFn<T> fn) {
 }
 
 template <class T>
-detail::Node<T>& BasicTape<T>::push_node(detail::BackwardFn<T> fn, std::initializer_list<int> inputs) {
-  detail::Node<T>& n = push_raw(fn);
+TapeNode<T>& BasicTape<T>::push_node(BackwardFn<T> fn, std::initializer_list<int> inputs) {
+  TapeNode<T>& n = push_raw(fn);
   for (int id : inputs) {
     n.inputs.push_back(id);
     n.requires_grad = n.requires_grad || node(id).requires_grad;
@@ -34,8 +34,8 @@ detail::Node<T>& BasicTape<T>::push_node(detail::BackwardFn<T> fn, std::initiali
 }
 
 template <class T>
-detail::Node<T>& BasicTape<T>::push_node(detail::BackwardFn<T> fn, std::span<const Var> inputs) {
-  detail::Node<T>& n = push_raw(fn);
+TapeNode<T>& BasicTape<T>::push_node(BackwardFn<T> fn, std::span<const Var> inputs) {
+  TapeNode<T>& n = push_raw(fn);
   for (const Var& v : inputs) {
     if (v.tape != this) throw std::invalid_argument("ad: Var belongs to another tape");
     n.inputs.push_back(v.id);
@@ -47,21 +47,21 @@ detail::Node<T>& BasicTape<T>::push_node(detail::BackwardFn<T> fn, std::span<con
 
 template <class T>
 BasicVar<T> BasicTape<T>::constant(const MatrixT<T>& value) {
-  detail::Node<T>& n = push_raw(nullptr);
+  TapeNode<T>& n = push_raw(nullptr);
   n.value = value;
   return last();
 }
 
 template <class T>
 BasicVar<T> BasicTape<T>::constant_ref(const MatrixT<T>& value) {
-  detail::Node<T>& n = push_raw(nullptr);
+  TapeNode<T>& n = push_raw(nullptr);
   n.ext_value = &value;
   return last();
 }
 
 template <class T>
 BasicVar<T> BasicTape<T>::scalar(T value) {
-  detail::Node<T>& n = push_raw(nullptr);
+  TapeNode<T>& n = push_raw(nullptr);
   n.value.resize(1, 1);
   n.value(0, 0) = value;
   return last();
@@ -69,7 +69,7 @@ BasicVar<T> BasicTape<T>::scalar(T value) {
 
 template <class T>
 BasicVar<T> BasicTape<T>::param(BasicParameter<T>& p) {
-  detail::Node<T>& n = push_raw(nullptr);
+  TapeNode<T>& n = push_raw(nullptr);
   n.ext_value = &p.value;
   n.ext_grad = &p.grad;
   n.requires_grad = requires_grad_;
@@ -98,12 +98,12 @@ void BasicTape<T>::backward(Var loss) {
   // design. A node that no gradient reached contributes nothing, so its rule is
   // skipped.
   for (int i = 0; i <= loss.id; ++i) {
-    detail::Node<T>& n = node(i);
+    TapeNode<T>& n = node(i);
     n.grad_pending = n.requires_grad && n.ext_grad == nullptr;
   }
   grad_buffer(loss.id)(0, 0) += T(1);
   for (int i = loss.id; i >= 0; --i) {
-    detail::Node<T>& n = node(i);
+    TapeNode<T>& n = node(i);
     if (n.requires_grad && n.backward != nullptr && !n.grad_pending) n.backward(*this, i);
   }
 }

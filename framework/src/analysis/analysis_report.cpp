@@ -9,6 +9,8 @@
 #include <sstream>
 #include <tuple>
 
+#include <nlohmann/json.hpp>
+
 namespace ho2 {
 
 Scenario scenario_of(const ExperimentConfig& config, const EnvSpec& env) {
@@ -30,44 +32,35 @@ Scenario scenario_of(const ExperimentConfig& config, const EnvSpec& env) {
 
 namespace {
 
+using Json = nlohmann::ordered_json;  // members keep the order they are written in
+
 Json optional_number(const std::optional<double>& v) { return v ? Json(*v) : Json(); }
 std::optional<double> read_optional(const Json& j) {
   if (j.is_null()) return std::nullopt;
-  return j.as_number();
-}
-
-Json strings(const std::vector<std::string>& v) {
-  Json::Array a(v.begin(), v.end());
-  return a;
-}
-std::vector<std::string> read_strings(const Json& j) {
-  std::vector<std::string> v;
-  for (const Json& s : j.as_array()) v.push_back(s.as_string());
-  return v;
+  return j.get<double>();
 }
 
 Json space_json(const SpaceAnalysis& s) {
-  Json j;
-  j.set("groups", strings(s.groups));
-  j.set("dimensions", s.dimensions);
-  j.set("projection", s.projected ? "t-SNE" : "none");
-  Json::Array points;
-  for (Eigen::Index i = 0; i < s.plot.rows(); ++i) points.push_back(Json::Array{s.plot(i, 0), s.plot(i, 1)});
-  j.set("points", std::move(points));
-  return j;
+  Json points = Json::array();
+  for (Eigen::Index i = 0; i < s.plot.rows(); ++i) points.push_back({s.plot(i, 0), s.plot(i, 1)});
+  return {{"groups", s.groups},
+          {"dimensions", s.dimensions},
+          {"projection", s.projected ? "t-SNE" : "none"},
+          {"points", std::move(points)}};
 }
 
 SpaceAnalysis read_space(const std::string& name, const Json& j, const Json& scores) {
   SpaceAnalysis s;
   s.name = name;
-  s.groups = read_strings(j["groups"]);
-  s.dimensions = static_cast<int>(j["dimensions"].as_number());
-  s.projected = j["projection"].as_string() == "t-SNE";
-  s.silhouette = read_optional(scores[name]);
-  const Json::Array& points = j["points"].as_array();
+  s.groups = j.at("groups").get<std::vector<std::string>>();
+  s.dimensions = j.at("dimensions").get<int>();
+  s.projected = j.at("projection").get<std::string>() == "t-SNE";
+  s.silhouette = read_optional(scores.at(name));
+  const Json& points = j.at("points");
   s.plot.resize(static_cast<Eigen::Index>(points.size()), 2);
   for (std::size_t i = 0; i < points.size(); ++i)
-    for (int c = 0; c < 2; ++c) s.plot(static_cast<Eigen::Index>(i), c) = points[i].as_array().at(static_cast<std::size_t>(c)).as_number();
+    for (int c = 0; c < 2; ++c)
+      s.plot(static_cast<Eigen::Index>(i), c) = points.at(i).at(static_cast<std::size_t>(c)).get<double>();
   return s;
 }
 
@@ -94,82 +87,91 @@ std::string cell(const MetricSummary& m) {
 }
 
 Json summary_json(const MetricSummary& m) {
-  Json j;
-  j.set("count", m.count);
-  j.set("mean", m.count ? Json(m.mean) : Json());
-  j.set("std", m.count ? Json(m.stddev) : Json());
-  return j;
+  return {{"count", m.count}, {"mean", m.count ? Json(m.mean) : Json()}, {"std", m.count ? Json(m.stddev) : Json()}};
+}
+
+Json report_tree(const AnalysisReport& r) {
+  const OptionAnalysis& a = r.analysis;
+  Json scores = Json::object(), spaces = Json::object();
+  for (const SpaceAnalysis* s : {&a.actions, &a.states, &a.tasks}) {
+    scores[s->name] = optional_number(s->silhouette);
+    spaces[s->name] = space_json(*s);
+  }
+  return {{"run", r.run},
+          {"checkpoint", r.checkpoint},
+          {"env_steps", r.env_steps},
+          {"seed", r.seed},
+          {"policy", r.policy},
+          {"inference", r.inference},
+          {"episodes_per_task", r.episodes_per_task},
+          {"scenario",
+           {{"body", r.scenario.body},
+            {"information_asymmetry", r.scenario.information_asymmetry},
+            {"limited_switches", r.scenario.limited_switches}}},
+          {"settings",
+           {{"task_groups", r.settings.task_groups},
+            {"silhouette_points", r.settings.silhouette_points},
+            {"plot_points", r.settings.plot_points},
+            {"perplexity", r.settings.tsne.perplexity},
+            {"tsne_iterations", r.settings.tsne.iterations},
+            {"tsne_seed", r.settings.tsne.seed}}},
+          {"steps", a.steps},
+          {"episodes", a.episodes},
+          {"num_options", a.num_options},
+          {"option_histogram", a.histogram},
+          {"option_entropy", a.entropy},
+          {"switch_rate", a.switch_rate},
+          {"cluster_score", std::move(scores)},
+          {"spaces", std::move(spaces)},
+          {"plot_options", a.plot_options}};
+}
+
+AnalysisReport report_from_tree(const Json& j) {
+  AnalysisReport r;
+  r.run = j.at("run").get<std::string>();
+  r.checkpoint = j.at("checkpoint").get<std::string>();
+  r.env_steps = j.at("env_steps").get<std::int64_t>();
+  r.seed = j.at("seed").get<std::int64_t>();
+  r.policy = j.at("policy").get<std::string>();
+  r.inference = j.at("inference").get<std::string>();
+  r.episodes_per_task = j.at("episodes_per_task").get<int>();
+  const Json& scenario = j.at("scenario");
+  r.scenario.body = scenario.at("body").get<std::string>();
+  r.scenario.information_asymmetry = scenario.at("information_asymmetry").get<bool>();
+  r.scenario.limited_switches = scenario.at("limited_switches").get<bool>();
+  const Json& settings = j.at("settings");
+  r.settings.task_groups = settings.at("task_groups").get<std::vector<std::string>>();
+  r.settings.silhouette_points = settings.at("silhouette_points").get<int>();
+  r.settings.plot_points = settings.at("plot_points").get<int>();
+  r.settings.tsne.perplexity = settings.at("perplexity").get<double>();
+  r.settings.tsne.iterations = settings.at("tsne_iterations").get<int>();
+  r.settings.tsne.seed = settings.at("tsne_seed").get<std::uint64_t>();
+  OptionAnalysis& a = r.analysis;
+  a.steps = j.at("steps").get<std::int64_t>();
+  a.episodes = j.at("episodes").get<std::int64_t>();
+  a.num_options = j.at("num_options").get<int>();
+  a.histogram = j.at("option_histogram").get<std::vector<std::int64_t>>();
+  a.entropy = j.at("option_entropy").get<double>();
+  a.switch_rate = j.at("switch_rate").get<double>();
+  const Json& scores = j.at("cluster_score");
+  const Json& spaces = j.at("spaces");
+  a.actions = read_space("actions", spaces.at("actions"), scores);
+  a.states = read_space("states", spaces.at("states"), scores);
+  a.tasks = read_space("tasks", spaces.at("tasks"), scores);
+  a.plot_options = j.at("plot_options").get<std::vector<int>>();
+  return r;
 }
 
 }  // namespace
 
-Json report_json(const AnalysisReport& r) {
-  const OptionAnalysis& a = r.analysis;
-  Json j;
-  j.set("run", r.run);
-  j.set("checkpoint", r.checkpoint);
-  j.set("env_steps", r.env_steps);
-  j.set("seed", r.seed);
-  j.set("policy", r.policy);
-  j.set("inference", r.inference);
-  j.set("episodes_per_task", r.episodes_per_task);
-  Json& scenario = j.set("scenario", Json());
-  scenario.set("body", r.scenario.body);
-  scenario.set("information_asymmetry", r.scenario.information_asymmetry);
-  scenario.set("limited_switches", r.scenario.limited_switches);
-  Json& settings = j.set("settings", Json());
-  settings.set("task_groups", strings(r.settings.task_groups));
-  settings.set("silhouette_points", r.settings.silhouette_points);
-  settings.set("plot_points", r.settings.plot_points);
-  settings.set("perplexity", r.settings.tsne.perplexity);
-  settings.set("tsne_iterations", r.settings.tsne.iterations);
-  settings.set("tsne_seed", static_cast<std::int64_t>(r.settings.tsne.seed));
-  j.set("steps", a.steps);
-  j.set("episodes", a.episodes);
-  j.set("num_options", a.num_options);
-  j.set("option_histogram", Json::Array(a.histogram.begin(), a.histogram.end()));
-  j.set("option_entropy", a.entropy);
-  j.set("switch_rate", a.switch_rate);
-  Json& scores = j.set("cluster_score", Json());
-  for (const SpaceAnalysis* s : {&a.actions, &a.states, &a.tasks}) scores.set(s->name, optional_number(s->silhouette));
-  Json& spaces = j.set("spaces", Json());
-  for (const SpaceAnalysis* s : {&a.actions, &a.states, &a.tasks}) spaces.set(s->name, space_json(*s));
-  j.set("plot_options", Json::Array(a.plot_options.begin(), a.plot_options.end()));
-  return j;
-}
+std::string report_json(const AnalysisReport& report) { return report_tree(report).dump(2) + "\n"; }
 
-AnalysisReport report_from_json(const Json& j) {
-  AnalysisReport r;
-  r.run = j["run"].as_string();
-  r.checkpoint = j["checkpoint"].as_string();
-  r.env_steps = static_cast<std::int64_t>(j["env_steps"].as_number());
-  r.seed = static_cast<std::int64_t>(j["seed"].as_number());
-  r.policy = j["policy"].as_string();
-  r.inference = j["inference"].as_string();
-  r.episodes_per_task = static_cast<int>(j["episodes_per_task"].as_number());
-  r.scenario.body = j["scenario"]["body"].as_string();
-  r.scenario.information_asymmetry = j["scenario"]["information_asymmetry"].as_bool();
-  r.scenario.limited_switches = j["scenario"]["limited_switches"].as_bool();
-  const Json& settings = j["settings"];
-  r.settings.task_groups = read_strings(settings["task_groups"]);
-  r.settings.silhouette_points = static_cast<int>(settings["silhouette_points"].as_number());
-  r.settings.plot_points = static_cast<int>(settings["plot_points"].as_number());
-  r.settings.tsne.perplexity = settings["perplexity"].as_number();
-  r.settings.tsne.iterations = static_cast<int>(settings["tsne_iterations"].as_number());
-  r.settings.tsne.seed = static_cast<std::uint64_t>(settings["tsne_seed"].as_number());
-  OptionAnalysis& a = r.analysis;
-  a.steps = static_cast<std::int64_t>(j["steps"].as_number());
-  a.episodes = static_cast<std::int64_t>(j["episodes"].as_number());
-  a.num_options = static_cast<int>(j["num_options"].as_number());
-  for (const Json& c : j["option_histogram"].as_array()) a.histogram.push_back(static_cast<std::int64_t>(c.as_number()));
-  a.entropy = j["option_entropy"].as_number();
-  a.switch_rate = j["switch_rate"].as_number();
-  const Json& scores = j["cluster_score"];
-  a.actions = read_space("actions", j["spaces"]["actions"], scores);
-  a.states = read_space("states", j["spaces"]["states"], scores);
-  a.tasks = read_space("tasks", j["spaces"]["tasks"], scores);
-  for (const Json& o : j["plot_options"].as_array()) a.plot_options.push_back(static_cast<int>(o.as_number()));
-  return r;
+AnalysisReport report_from_json(std::string_view text) {
+  try {
+    return report_from_tree(Json::parse(text));
+  } catch (const nlohmann::json::exception& e) {
+    throw JsonError(e.what());
+  }
 }
 
 std::vector<ComparisonRow> compare_reports(const std::vector<AnalysisReport>& reports) {
@@ -216,25 +218,20 @@ std::string comparison_markdown(const std::vector<ComparisonRow>& rows) {
   return md.str();
 }
 
-Json comparison_json(const std::vector<ComparisonRow>& rows) {
-  Json::Array out;
-  for (const ComparisonRow& r : rows) {
-    Json j;
-    j.set("body", r.scenario.body);
-    j.set("information_asymmetry", r.scenario.information_asymmetry);
-    j.set("limited_switches", r.scenario.limited_switches);
-    j.set("runs", strings(r.runs));
-    j.set("option_entropy", summary_json(r.entropy));
-    j.set("switch_rate", summary_json(r.switch_rate));
-    Json& scores = j.set("cluster_score", Json());
-    scores.set("actions", summary_json(r.actions));
-    scores.set("states", summary_json(r.states));
-    scores.set("tasks", summary_json(r.tasks));
-    out.push_back(std::move(j));
-  }
-  Json j;
-  j.set("scenarios", std::move(out));
-  return j;
+std::string comparison_json(const std::vector<ComparisonRow>& rows) {
+  Json scenarios = Json::array();
+  for (const ComparisonRow& r : rows)
+    scenarios.push_back({{"body", r.scenario.body},
+                         {"information_asymmetry", r.scenario.information_asymmetry},
+                         {"limited_switches", r.scenario.limited_switches},
+                         {"runs", r.runs},
+                         {"option_entropy", summary_json(r.entropy)},
+                         {"switch_rate", summary_json(r.switch_rate)},
+                         {"cluster_score",
+                          {{"actions", summary_json(r.actions)},
+                           {"states", summary_json(r.states)},
+                           {"tasks", summary_json(r.tasks)}}}});
+  return Json{{"scenarios", std::move(scenarios)}}.dump(2) + "\n";
 }
 
 std::string report_markdown(const AnalysisReport& r) {

@@ -58,7 +58,7 @@ AnalysisReport analyze_run(const fs::path& run_or_checkpoint, int episodes_per_t
 
   const fs::path out = out_dir.empty() ? run : out_dir;
   fs::create_directories(out);
-  write_file_atomically(out / "analysis.json", report_json(report).dump());
+  write_file_atomically(out / "analysis.json", report_json(report));
   write_file_atomically(out / "analysis.md", report_markdown(report));
   write_option_figure(out / "analysis.svg", "Option analysis: " + report.run + " (" + report.checkpoint + ")",
                       {{scenario_title(report.scenario), &report.analysis}});
@@ -75,7 +75,7 @@ AnalysisReport load_or_analyze_run(const fs::path& run_or_checkpoint, int episod
     text << in.rdbuf();
     AnalysisReport report;
     try {
-      report = report_from_json(Json::parse(text.str()));
+      report = report_from_json(text.str());
     } catch (const JsonError& e) {
       throw JsonError(stored.string() + ": " + e.what());
     }
@@ -92,7 +92,7 @@ void write_comparison(const fs::path& out_dir, const std::vector<AnalysisReport>
   const std::vector<ComparisonRow> rows = compare_reports(reports);
   fs::create_directories(out_dir);
   write_file_atomically(out_dir / "comparison.md", comparison_markdown(rows));
-  write_file_atomically(out_dir / "comparison.json", comparison_json(rows).dump());
+  write_file_atomically(out_dir / "comparison.json", comparison_json(rows));
   // Figure 10 shows "a median / representative model out of 5 seeds": per
   // scenario, the run whose option entropy is the median.
   std::vector<FigureRow> figure;

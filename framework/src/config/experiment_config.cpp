@@ -30,6 +30,24 @@ class Diagnostics {
   }
   // At a source region (a key's, for unknown keys: that is where the typo is).
   void add(const toml::source_region* where, const std::string& key, const std::string& message) {
+    list_.push_back(at(where, key, message));
+  }
+  // Remembers where `key` was written, for checks after loading (ExperimentConfig::places).
+  void note_place(const toml::node& node, const std::string& key) { places_[key] = at(&node.source(), key, ""); }
+  // A problem without a place in the file (a missing file, a plugin's own default).
+  void add_unplaced(const std::string& key, const std::string& message) {
+    add(static_cast<const toml::source_region*>(nullptr), key, message);
+  }
+  void mark_override(const std::string& key, const std::string& text) { overrides_[key] = text; }
+  bool empty() const { return list_.empty(); }
+  [[noreturn]] void raise() { throw ConfigError(std::move(list_)); }
+  void raise_if_any() {
+    if (!list_.empty()) raise();
+  }
+  std::map<std::string, ConfigDiagnostic> take_places() { return std::move(places_); }
+
+ private:
+  ConfigDiagnostic at(const toml::source_region* where, const std::string& key, const std::string& message) const {
     ConfigDiagnostic d;
     d.key = key;
     d.message = message;
@@ -43,23 +61,13 @@ class Diagnostics {
         d.column = static_cast<int>(where->begin.column);
       }
     }
-    list_.push_back(std::move(d));
-  }
-  // A problem without a place in the file (a missing file, a plugin's own default).
-  void add_unplaced(const std::string& key, const std::string& message) {
-    add(static_cast<const toml::source_region*>(nullptr), key, message);
-  }
-  void mark_override(const std::string& key, const std::string& text) { overrides_[key] = text; }
-  bool empty() const { return list_.empty(); }
-  [[noreturn]] void raise() { throw ConfigError(std::move(list_)); }
-  void raise_if_any() {
-    if (!list_.empty()) raise();
+    return d;
   }
 
- private:
   std::string file_;
   std::map<std::string, std::string> overrides_;
   std::vector<ConfigDiagnostic> list_;
+  std::map<std::string, ConfigDiagnostic> places_;
 };
 
 std::string toml_type(const toml::node& n) {
@@ -88,90 +96,92 @@ std::string choices_text(const SettingInfo& s) {
   return out;
 }
 
-// Converts one TOML node to the declared type, reporting every problem.
-bool convert(const toml::node& node, const SettingInfo& s, const std::string& key, Diagnostics& diag,
-             SettingValue& out) {
-  auto number_ok = [&](double v, const toml::node& at) {
+// Converts TOML nodes to one declared setting's type, reporting every problem (a
+// list reports each bad element).
+class SettingConverter {
+ public:
+  SettingConverter(const SettingInfo& s, const std::string& key, Diagnostics& diag) : s_(s), key_(key), diag_(diag) {}
+
+  bool convert(const toml::node& node, SettingValue& out) const {
+    switch (s_.type) {
+      case SettingType::Bool:
+        if (!node.is_boolean()) return wrong_type(node);
+        out = node.as_boolean()->get();
+        return true;
+      case SettingType::Int: return scalar<std::int64_t>(node, out, &SettingConverter::integer);
+      case SettingType::Float: return scalar<double>(node, out, &SettingConverter::number);
+      case SettingType::String: return scalar<std::string>(node, out, &SettingConverter::string);
+      case SettingType::IntList: return list<std::int64_t>(node, out, &SettingConverter::integer);
+      case SettingType::FloatList: return list<double>(node, out, &SettingConverter::number);
+      case SettingType::StringList: return list<std::string>(node, out, &SettingConverter::string);
+    }
+    return false;
+  }
+
+ private:
+  template <class E>
+  using Element = bool (SettingConverter::*)(const toml::node&, E&) const;
+
+  template <class E>
+  bool scalar(const toml::node& node, SettingValue& out, Element<E> element) const {
+    E value{};
+    if (!(this->*element)(node, value)) return false;
+    out = std::move(value);
+    return true;
+  }
+  template <class E>
+  bool list(const toml::node& node, SettingValue& out, Element<E> element) const {
+    if (!node.is_array()) return wrong_type(node);
+    bool ok = true;
+    std::vector<E> values;
+    for (const toml::node& e : *node.as_array()) {
+      E value{};
+      ok = (this->*element)(e, value) && ok;
+      values.push_back(std::move(value));
+    }
+    out = std::move(values);
+    return ok;
+  }
+
+  bool integer(const toml::node& n, std::int64_t& v) const {
+    if (!n.is_integer()) return wrong_type(n);
+    v = n.as_integer()->get();
+    return in_range(static_cast<double>(v), n);
+  }
+  bool number(const toml::node& n, double& v) const {
+    if (!n.is_number()) return wrong_type(n);
+    v = n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+    return in_range(v, n);
+  }
+  bool string(const toml::node& n, std::string& v) const {
+    if (!n.is_string()) return wrong_type(n);
+    v = n.as_string()->get();
+    if (s_.choices.empty() || std::find(s_.choices.begin(), s_.choices.end(), v) != s_.choices.end()) return true;
+    diag_.add(&n, key_, "'" + v + "' is not one of " + choices_text(s_) + did_you_mean(v, s_.choices));
+    return false;
+  }
+  bool in_range(double v, const toml::node& at) const {
     if (!std::isfinite(v)) {
-      diag.add(&at, key, "value must be finite");
+      diag_.add(&at, key_, "value must be finite");
       return false;
     }
-    if (bounded(s) && (v < s.min || v > s.max)) {
+    if (bounded(s_) && (v < s_.min || v > s_.max)) {
       std::ostringstream os;
-      os << "value " << v << " is out of range " << range_text(s);
-      diag.add(&at, key, os.str());
+      os << "value " << v << " is out of range " << range_text(s_);
+      diag_.add(&at, key_, os.str());
       return false;
     }
     return true;
-  };
-  auto choice_ok = [&](const std::string& v, const toml::node& at) {
-    if (s.choices.empty() || std::find(s.choices.begin(), s.choices.end(), v) != s.choices.end()) return true;
-    diag.add(&at, key, "'" + v + "' is not one of " + choices_text(s) + did_you_mean(v, s.choices));
-    return false;
-  };
-  auto wrong_type = [&](const toml::node& at) {
-    diag.add(&at, key, std::string("expected ") + type_name(s.type) + ", got " + toml_type(at));
-    return false;
-  };
-  switch (s.type) {
-    case SettingType::Bool:
-      if (!node.is_boolean()) return wrong_type(node);
-      out = node.as_boolean()->get();
-      return true;
-    case SettingType::Int:
-      if (!node.is_integer()) return wrong_type(node);
-      out = node.as_integer()->get();
-      return number_ok(static_cast<double>(node.as_integer()->get()), node);
-    case SettingType::Float: {
-      if (!node.is_number()) return wrong_type(node);
-      const double v = node.is_integer() ? static_cast<double>(node.as_integer()->get()) : node.as_floating_point()->get();
-      out = v;
-      return number_ok(v, node);
-    }
-    case SettingType::String:
-      if (!node.is_string()) return wrong_type(node);
-      out = node.as_string()->get();
-      return choice_ok(node.as_string()->get(), node);
-    case SettingType::IntList:
-    case SettingType::FloatList:
-    case SettingType::StringList: {
-      if (!node.is_array()) return wrong_type(node);
-      bool ok = true;
-      std::vector<std::int64_t> ints;
-      std::vector<double> floats;
-      std::vector<std::string> strings;
-      for (const toml::node& e : *node.as_array()) {
-        if (s.type == SettingType::IntList) {
-          if (!e.is_integer()) {
-            ok = wrong_type(e);
-            continue;
-          }
-          ints.push_back(e.as_integer()->get());
-          ok = number_ok(static_cast<double>(ints.back()), e) && ok;
-        } else if (s.type == SettingType::FloatList) {
-          if (!e.is_number()) {
-            ok = wrong_type(e);
-            continue;
-          }
-          floats.push_back(e.is_integer() ? static_cast<double>(e.as_integer()->get()) : e.as_floating_point()->get());
-          ok = number_ok(floats.back(), e) && ok;
-        } else {
-          if (!e.is_string()) {
-            ok = wrong_type(e);
-            continue;
-          }
-          strings.push_back(e.as_string()->get());
-          ok = choice_ok(strings.back(), e) && ok;
-        }
-      }
-      if (s.type == SettingType::IntList) out = std::move(ints);
-      else if (s.type == SettingType::FloatList) out = std::move(floats);
-      else out = std::move(strings);
-      return ok;
-    }
   }
-  return false;
-}
+  bool wrong_type(const toml::node& at) const {
+    diag_.add(&at, key_, std::string("expected ") + type_name(s_.type) + ", got " + toml_type(at));
+    return false;
+  }
+
+  const SettingInfo& s_;
+  const std::string& key_;
+  Diagnostics& diag_;
+};
 
 // Parses a TOML value literal ("256", "[1, 2]", "\"x\""); a bare word that is not
 // TOML becomes a string, so `--set simulator.task=hopper` works unquoted.
@@ -221,7 +231,8 @@ Settings resolve_table(const toml::table* table, const SettingSchema& schema, co
     const toml::node* node = table ? table->get(s.name) : nullptr;
     SettingValue value;
     if (node != nullptr) {
-      if (convert(*node, s, key, diag, value)) settings.set(s.name, std::move(value));
+      diag.note_place(*node, key);
+      if (SettingConverter(s, key, diag).convert(*node, value)) settings.set(s.name, std::move(value));
     } else if (s.required) {
       diag.add(table, key, std::string("missing required setting (") + type_name(s.type) + ": " + s.meaning + ")");
     } else {
@@ -229,7 +240,7 @@ Settings resolve_table(const toml::table* table, const SettingSchema& schema, co
       try {
         const toml::table t = parse_literal(s.default_toml, false);
         Diagnostics local("default of " + key);
-        if (convert(*t.get("v"), s, key, local, value)) settings.set(s.name, std::move(value));
+        if (SettingConverter(s, key, local).convert(*t.get("v"), value)) settings.set(s.name, std::move(value));
         else diag.add_unplaced(key, "the plugin's default '" + s.default_toml + "' does not fit its own schema");
       } catch (const toml::parse_error&) {
         diag.add_unplaced(key, "the plugin's default '" + s.default_toml + "' is not a TOML value");
@@ -379,6 +390,7 @@ ExperimentConfig load_parsed(toml::table root, const fs::path& file, const std::
     }
   }
   diag.raise_if_any();
+  config.places = diag.take_places();
   return config;
 }
 

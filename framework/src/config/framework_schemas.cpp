@@ -38,7 +38,7 @@ constexpr SettingSpec kRunner[] = {
     {"log_every", SettingType::Int, "1000", 1, 1e12, "environment steps between metrics rows", nullptr},
     {"time_limit_s", SettingType::Float, "0", 0, kInf, "stop after this many seconds of wall time (0: no limit)", nullptr},
     {"tasks", SettingType::StringList, "[]", 0, 0,
-     "the simulator's tasks this run trains and evaluates on, by name (empty: all); the rest are hidden", nullptr},
+     "the simulator's tasks this run trains and evaluates on, by name (empty: all); the rest are hidden", "@tasks"},
 };
 
 // Sequential transfer (HO2 paper, appendix B.3): a new run starts from an earlier run's parameters.

@@ -1,34 +1,28 @@
 #include "ho2/runtime/experiment.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <vector>
 
-#include "ho2/errors.hpp"
+#include "ho2/rng.hpp"
 
 namespace ho2 {
 namespace {
 
-// [runner] tasks: the simulator seen through a subset of its tasks. Task i of the
-// subset is the simulator's task map_[i]; rewards are those of the subset, in its
-// order. Observations (including a task one-hot group) are the simulator's own.
+// [runner] tasks: the simulator seen through a subset of its tasks, named in
+// runner.tasks (which check_simulator_references has checked). Task i of the subset
+// is the simulator's task map_[i]; rewards are those of the subset, in its order.
+// Observations (including a task one-hot group) are the simulator's own.
 class TaskSubset final : public Simulator {
  public:
-  TaskSubset(PluginPtr<Simulator> inner, const std::vector<std::string>& names, const std::filesystem::path& file)
+  TaskSubset(PluginPtr<Simulator> inner, const std::vector<std::string>& names)
       : inner_(std::move(inner)), spec_(inner_->spec()) {
     const std::vector<std::string>& all = inner_->spec().task_names;
-    std::vector<ConfigDiagnostic> problems;
     for (const std::string& name : names) {
       const auto it = std::find(all.begin(), all.end(), name);
-      std::string known;
-      for (const auto& t : all) known += (known.empty() ? "" : ", ") + t;
-      if (it == all.end())
-        problems.push_back({file.string(), 0, 0, "runner.tasks", "'" + name + "' is not a task of the simulator (tasks: " + known + ")"});
-      else if (std::find(map_.begin(), map_.end(), static_cast<int>(it - all.begin())) != map_.end())
-        problems.push_back({file.string(), 0, 0, "runner.tasks", "'" + name + "' is listed twice"});
-      else
-        map_.push_back(static_cast<int>(it - all.begin()));
+      if (it == all.end()) throw std::invalid_argument("runner.tasks: '" + name + "' is not a task of the simulator");
+      map_.push_back(static_cast<int>(it - all.begin()));
     }
-    if (!problems.empty()) throw ConfigError(problems);
     spec_.task_names = names;
     full_rewards_.resize(all.size());
   }
@@ -52,16 +46,23 @@ class TaskSubset final : public Simulator {
 }  // namespace
 
 Experiment::Experiment(ExperimentConfig config) : config_(std::move(config)) {
-  env_ = make_simulator()->spec();
+  PluginPtr<Simulator> probe = make_full_simulator();
+  check_simulator_references(config_, probe->spec());
+  env_ = with_task_subset(std::move(probe))->spec();
 }
 
-PluginPtr<Simulator> Experiment::make_simulator() const {
+PluginPtr<Simulator> Experiment::make_full_simulator() const {
   const auto& s = config_.simulator;
-  auto sim = config_.registry->library(PluginKind::Simulator, s.plugin).create_simulator(s.plugin, s.settings);
+  return config_.registry->library(PluginKind::Simulator, s.plugin).create_simulator(s.plugin, s.settings);
+}
+
+PluginPtr<Simulator> Experiment::with_task_subset(PluginPtr<Simulator> sim) const {
   const std::vector<std::string>& tasks = config_.runner.get_string_list("tasks");
   if (tasks.empty()) return sim;
-  return make_local<Simulator>(new TaskSubset(std::move(sim), tasks, config_.file));
+  return make_local<Simulator>(new TaskSubset(std::move(sim), tasks));
 }
+
+PluginPtr<Simulator> Experiment::make_simulator() const { return with_task_subset(make_full_simulator()); }
 
 PluginPtr<PolicyHead> Experiment::make_policy() const {
   const auto& s = config_.policy;
@@ -77,6 +78,24 @@ PluginPtr<InferenceEngine> Experiment::make_inference() const {
 PluginPtr<Optimizer> Experiment::make_optimizer(const OptimizerContext& context) const {
   const auto& s = config_.optimizer;
   return config_.registry->library(PluginKind::Optimizer, s.plugin).create_optimizer(s.plugin, s.settings, context);
+}
+
+OptimizerContext Experiment::optimizer_context(PolicyHead& policy, PolicyHead& target_policy,
+                                               InferenceEngine& inference) const {
+  OptimizerContext ctx;
+  ctx.env = &env_;
+  ctx.policy = &policy;
+  ctx.target_policy = &target_policy;
+  ctx.inference = &inference;
+  ctx.seed = Rng(seed()).split(0x0971).next();
+  return ctx;
+}
+
+void Experiment::build_each_plugin() const {
+  const PluginPtr<PolicyHead> policy = make_policy();
+  const PluginPtr<PolicyHead> target_policy = make_policy();
+  const PluginPtr<InferenceEngine> inference = make_inference();
+  make_optimizer(optimizer_context(*policy, *target_policy, *inference));
 }
 
 }  // namespace ho2

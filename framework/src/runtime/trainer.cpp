@@ -64,13 +64,7 @@ class Run {
       std::cerr << "transfer: " << t.taken.size() << " parameters from " << t.checkpoint.string()
                 << (t.frozen ? " (frozen)\n" : " (fine-tuned)\n");
     target_policy_->parameters().copy_from(policy_->parameters());
-    OptimizerContext ctx;
-    ctx.env = &env_;
-    ctx.policy = policy_.get();
-    ctx.target_policy = target_policy_.get();
-    ctx.inference = inference_.get();
-    ctx.seed = Rng(experiment_.seed()).split(0x0971).next();
-    optimizer_ = experiment_.make_optimizer(ctx);
+    optimizer_ = experiment_.make_optimizer(experiment_.optimizer_context(*policy_, *target_policy_, *inference_));
     optimizer_metrics_ = optimizer_->metric_info();
     const std::vector<std::string> csv_columns = columns();  // before anything is written: throws on a clash
     const int actors = static_cast<int>(runner_.get_int("actors"));

@@ -8,9 +8,9 @@
 
 #include "ho2/ad/modules.hpp"
 #include "ho2/experiment_config.hpp"
-#include "ho2/inference/option_filter.hpp"
-#include "ho2/inference/option_sampling.hpp"
-#include "ho2/inference/segment_filter.hpp"
+#include "ho2/options/option_filter.hpp"
+#include "ho2/options/option_sampling.hpp"
+#include "ho2/options/segment_filter.hpp"
 #include "ho2/optimizer.hpp"
 #include "ho2/plugin_loader.hpp"
 #include "../mpo_optimizer.hpp"

@@ -135,7 +135,7 @@ class GotoTargets final : public MujocoTask {
     const bool reached = write_goto_rewards(layout_, geometry_.target_half_size,
                                             std::span<const PlanarPoint>(points.data(), num_reach_),
                                             active_task(), rewards);
-    // Reaching the target pays every step and never ends the episode (ho2/sim/goto_targets.hpp).
+    // Reaching the target pays every step and never ends the episode (ho2/tasks/goto_targets.hpp).
     return {.terminated = false, .success = reached};
   }
 

@@ -1,7 +1,7 @@
 #pragma once
 // goto_targets on MuJoCo: Ball, Ant or Quad in a walled room with three targets
 // (HO2 paper, appendices A.1, B.4, Table 9). The task logic (layout sampling, ego-centric targets,
-// +60 rewards, success) is ho2/sim/goto_targets.hpp, shared with the other
+// +60 rewards, success) is ho2/tasks/goto_targets.hpp, shared with the other
 // backends; this file adds the bodies. Proprio layouts: goto_targets_bodies.hpp
 // and README "goto_targets observation layout".
 #include <array>
@@ -9,7 +9,7 @@
 
 #include "ho2/abi.hpp"
 #include "ho2/settings.hpp"
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 #include "ho2/simulator.hpp"
 
 namespace ho2::mujoco {

@@ -1,4 +1,4 @@
-// Tests of the shared goto-targets task logic (ho2/sim/goto_targets.hpp) and the
+// Tests of the shared goto-targets task logic (ho2/tasks/goto_targets.hpp) and the
 // action helpers (ho2/sim/action.hpp); pointmass is their first user.
 #include <doctest/doctest.h>
 
@@ -11,7 +11,7 @@
 
 #include "ho2/rng.hpp"
 #include "ho2/sim/action.hpp"
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 
 namespace {
 

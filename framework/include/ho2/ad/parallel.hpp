@@ -10,7 +10,7 @@
 
 #include "ho2/threads.hpp"
 
-namespace ho2::detail {
+namespace ho2 {
 
 // Below this many entries a fork/join costs more than the loop.
 inline constexpr Eigen::Index kParallelMinEntries = Eigen::Index(1) << 15;
@@ -59,4 +59,4 @@ void parallel_items(int count, int workers, F&& f) {
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace ho2::detail
+}  // namespace ho2

@@ -48,15 +48,15 @@ struct BasicVar {
   int cols() const;  // number of columns of the node's value
 };
 
-namespace detail {
-
 template <class T>
 using BackwardFn = void (*)(BasicTape<T>& tape, int node);
 
-// One recorded operation. The scratch members are op-defined and keep their capacity
-// across BasicTape::clear(), which is what makes reuse allocation-free.
+// One recorded operation, handed by the tape's extension interface to the ops that
+// implement it (ops.hpp, the option machinery's fused ops, a plugin's own op). The
+// scratch members are op-defined and keep their capacity across BasicTape::clear(),
+// which is what makes reuse allocation-free.
 template <class T>
-struct Node {
+struct TapeNode {
   MatrixT<T> value;
   MatrixT<T> grad;
   MatrixT<T> aux;   // op scratch kept for backward (e.g. softmax, normalised input)
@@ -76,8 +76,6 @@ struct Node {
   bool grad_pending = false;  // in backward: grad holds nothing yet (it reads as zero)
 };
 
-}  // namespace detail
-
 template <class T>
 class BasicTape {
  public:
@@ -93,7 +91,7 @@ class BasicTape {
   // Leaf holding an Eigen expression evaluated straight into the node buffer.
   template <class Derived>
   Var constant_expr(const Eigen::MatrixBase<Derived>& value) {
-    detail::Node<T>& n = push_node(nullptr, {});
+    TapeNode<T>& n = push_node(nullptr, {});
     n.value = value;
     return last();
   }
@@ -125,16 +123,16 @@ class BasicTape {
 
   // ---- extension interface for op implementations (ops.hpp, plugin ops) ----
   // Appends a node depending on inputs; requires_grad is derived from them and the mode.
-  detail::Node<T>& push_node(detail::BackwardFn<T> fn, std::initializer_list<int> inputs);
+  TapeNode<T>& push_node(BackwardFn<T> fn, std::initializer_list<int> inputs);
   // Same, with the inputs taken from a list of Vars.
-  detail::Node<T>& push_node(detail::BackwardFn<T> fn, std::span<const Var> inputs);
+  TapeNode<T>& push_node(BackwardFn<T> fn, std::span<const Var> inputs);
   // Node by id.
-  detail::Node<T>& node(int id) { return nodes_[static_cast<std::size_t>(id)]; }
+  TapeNode<T>& node(int id) { return nodes_[static_cast<std::size_t>(id)]; }
   // Node by id.
-  const detail::Node<T>& node(int id) const { return nodes_[static_cast<std::size_t>(id)]; }
+  const TapeNode<T>& node(int id) const { return nodes_[static_cast<std::size_t>(id)]; }
   // Value of node id (the parameter itself for parameter leaves).
   const MatrixT<T>& value(int id) const {
-    const detail::Node<T>& n = node(id);
+    const TapeNode<T>& n = node(id);
     return n.ext_value != nullptr ? *n.ext_value : n.value;
   }
   // Gradient accumulator of node id; backward rules add into it.
@@ -150,7 +148,7 @@ class BasicTape {
   // intermediate's accumulator is only zeroed when a rule adds into it first, so the
   // common case (one consumer) writes each gradient once.
   MatrixT<T>& grad_buffer(int id, bool& first) {
-    detail::Node<T>& n = node(id);
+    TapeNode<T>& n = node(id);
     if (n.ext_grad != nullptr) {
       first = false;
       return *n.ext_grad;
@@ -166,9 +164,9 @@ class BasicTape {
   Var last() { return Var{this, size_ - 1}; }
 
  private:
-  detail::Node<T>& push_raw(detail::BackwardFn<T> fn);
+  TapeNode<T>& push_raw(BackwardFn<T> fn);
 
-  std::deque<detail::Node<T>> nodes_;  // deque: references stay valid while pushing
+  std::deque<TapeNode<T>> nodes_;  // deque: references stay valid while pushing
   int size_ = 0;
   bool requires_grad_ = true;
 };

@@ -2,10 +2,11 @@
 // One run's analysis with what it was made from, as analysis.json holds it, and
 // the Table 2 layout (HO2 paper, appendix A.1) that single runs and `--compare` print.
 #include <cstdint>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "ho2/analysis/json.hpp"
 #include "ho2/analysis/option_analysis.hpp"
 #include "ho2/experiment_config.hpp"
 
@@ -35,9 +36,17 @@ struct AnalysisReport {
   OptionAnalysis analysis;
 };
 
-Json report_json(const AnalysisReport& report);
-// Throws JsonError when a field is missing or has the wrong type.
-AnalysisReport report_from_json(const Json& json);
+// analysis.json or comparison.json that is not JSON or misses a field of the report.
+class JsonError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The report as analysis.json holds it (JSON via nlohmann-json, two-space indented,
+// members in a fixed order; an undefined cluster score is null).
+std::string report_json(const AnalysisReport& report);
+// Throws JsonError when the text is not JSON or a field is missing or has the wrong type.
+AnalysisReport report_from_json(std::string_view text);
 
 // Table 2: one row per scenario with mean ± sample standard deviation over its runs
 // (seeds) of option entropy, switch rate and the three cluster scores. Undefined
@@ -57,7 +66,8 @@ struct ComparisonRow {
 // they first appear, no IA before IA.
 std::vector<ComparisonRow> compare_reports(const std::vector<AnalysisReport>& reports);
 std::string comparison_markdown(const std::vector<ComparisonRow>& rows);
-Json comparison_json(const std::vector<ComparisonRow>& rows);
+// comparison.json: the rows with counts, means and standard deviations.
+std::string comparison_json(const std::vector<ComparisonRow>& rows);
 
 // analysis.md of one run: its Table 2 row and its option histogram.
 std::string report_markdown(const AnalysisReport& report);

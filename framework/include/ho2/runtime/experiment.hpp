@@ -17,6 +17,8 @@ namespace ho2 {
 
 class Experiment {
  public:
+  // Builds a probe simulator for the task layout and checks the settings that name
+  // its observation groups and tasks (ConfigError at their place in the file).
   explicit Experiment(ExperimentConfig config);
 
   const ExperimentConfig& config() const { return config_; }
@@ -30,8 +32,16 @@ class Experiment {
   PluginPtr<PolicyHead> make_policy() const;
   PluginPtr<InferenceEngine> make_inference() const;
   PluginPtr<Optimizer> make_optimizer(const OptimizerContext& context) const;
+  // The optimizer's context for a run's policy, target policy and inference engine.
+  OptimizerContext optimizer_context(PolicyHead& policy, PolicyHead& target_policy, InferenceEngine& inference) const;
+  // Builds one instance of every plugin and drops it: the errors only a built plugin
+  // reports, found without training (`ho2 check`).
+  void build_each_plugin() const;
 
  private:
+  PluginPtr<Simulator> make_full_simulator() const;
+  PluginPtr<Simulator> with_task_subset(PluginPtr<Simulator> sim) const;
+
   ExperimentConfig config_;
   EnvSpec env_;
 };

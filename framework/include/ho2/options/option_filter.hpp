@@ -15,7 +15,7 @@
 #include <optional>
 
 #include "ho2/ad/tape.hpp"
-#include "ho2/policy/option_logits.hpp"
+#include "ho2/options/option_logits.hpp"
 
 namespace ho2 {
 

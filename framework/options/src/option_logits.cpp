@@ -1,13 +1,13 @@
 // Shared forward/backward pieces of the fused option ops: turning controller and
 // termination logits into log pi_C, log beta, log(1 - beta) and back-propagating.
-#include "ho2/policy/option_logits.hpp"
+#include "ho2/options/option_logits.hpp"
 
 #include <stdexcept>
 #include <string>
 
-#include "ho2/policy/log_space.hpp"
+#include "ho2/options/log_space.hpp"
 
-namespace ho2::detail {
+namespace ho2 {
 
 template <class T>
 void check_option_logits(const OptionLogits<T>& logits, int rows) {
@@ -33,7 +33,7 @@ void option_log_terms(const OptionLogits<T>& logits, RowBlock<T> lc, RowBlock<T>
   const Eigen::Index rows = lc.rows();
   if (logits.controller) {
     const MatrixT<T>& x = logits.controller->tape->value(*logits.controller);
-    for (Eigen::Index r = 0; r < rows; ++r) log_softmax_row(&x(r, 0), &lc(r, 0), k);
+    for (Eigen::Index r = 0; r < rows; ++r) log_space::log_softmax_row(&x(r, 0), &lc(r, 0), k);
   } else {
     lc.setZero();
   }
@@ -41,12 +41,12 @@ void option_log_terms(const OptionLogits<T>& logits, RowBlock<T> lc, RowBlock<T>
     const MatrixT<T>& x = logits.termination->tape->value(*logits.termination);
     for (Eigen::Index r = 0; r < rows; ++r)
       for (int o = 0; o < k; ++o) {
-        lb(r, o) = log_sigmoid(x(r, o));
-        l1b(r, o) = log_sigmoid(-x(r, o));
+        lb(r, o) = log_space::log_sigmoid(x(r, o));
+        l1b(r, o) = log_space::log_sigmoid(-x(r, o));
       }
   } else {
     lb.setZero();
-    l1b.setConstant(neg_inf<T>());
+    l1b.setConstant(log_space::neg_inf<T>());
   }
 }
 
@@ -62,7 +62,7 @@ template <class T>
 void option_log_terms_backward(BasicTape<T>& tape, int id, int first, bool has_controller, bool has_termination,
                                ConstRowBlock<T> lc, ConstRowBlock<T> lb, ConstRowBlock<T> l1b, const MatrixT<T>& glc,
                                const MatrixT<T>& glb, const MatrixT<T>& gl1b) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const Eigen::Index rows = lc.rows();
   const int k = static_cast<int>(lc.cols());
   int input = first;
@@ -71,7 +71,7 @@ void option_log_terms_backward(BasicTape<T>& tape, int id, int first, bool has_c
     if (tape.node(cid).requires_grad) {
       MatrixT<T>& g = tape.grad_buffer(cid);
       for (Eigen::Index r = 0; r < rows; ++r)
-        log_softmax_row_backward(lc.data() + r * lc.outerStride(), &glc(r, 0), &g(r, 0), k);
+        log_space::log_softmax_row_backward(lc.data() + r * lc.outerStride(), &glc(r, 0), &g(r, 0), k);
     }
   }
   if (has_termination) {
@@ -95,4 +95,4 @@ HO2_INSTANTIATE_OPTION_LOGITS(float)
 HO2_INSTANTIATE_OPTION_LOGITS(double)
 #undef HO2_INSTANTIATE_OPTION_LOGITS
 
-}  // namespace ho2::detail
+}  // namespace ho2

@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "ho2/ad/parameter_set.hpp"
-#include "ho2/policy/option_network.hpp"
+#include "ho2/options/option_network.hpp"
 #include "ho2/policy_head.hpp"
 
 namespace ho2 {

@@ -14,7 +14,7 @@
 #include <span>
 
 #include "ho2/ad/tape.hpp"
-#include "ho2/policy/option_logits.hpp"
+#include "ho2/options/option_logits.hpp"
 #include "ho2/policy_head.hpp"
 
 namespace ho2 {

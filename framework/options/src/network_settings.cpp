@@ -1,5 +1,5 @@
 // Resolves the shared policy settings (see network_settings.hpp).
-#include "ho2/policy/network_settings.hpp"
+#include "ho2/options/network_settings.hpp"
 
 #include <stdexcept>
 

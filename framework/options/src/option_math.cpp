@@ -1,7 +1,7 @@
 // Fused tape ops of the option model (see option_math.hpp). Each is one node with a
 // hand-written backward: the Gaussian log-density of every option for every sampled
 // action, and the option transition pi_H evaluated stably in log space.
-#include "ho2/policy/option_math.hpp"
+#include "ho2/options/option_math.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -10,7 +10,7 @@
 
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"
-#include "ho2/policy/log_space.hpp"
+#include "ho2/options/log_space.hpp"
 
 namespace ho2 {
 namespace {
@@ -20,7 +20,7 @@ namespace {
 
 template <class T>
 void option_log_prob_backward(BasicTape<T>& tape, int id) {
-  const detail::Node<T>& n = tape.node(id);
+  const TapeNode<T>& n = tape.node(id);
   const int mid = n.inputs[0], sid = n.inputs[1], aid = n.inputs[2];
   const int k = n.i0, samples = n.i1;
   const MatrixT<T>& mu = tape.value(mid);
@@ -33,7 +33,7 @@ void option_log_prob_backward(BasicTape<T>& tape, int id) {
   MatrixT<T>* gsd = gs ? &tape.grad_buffer(sid) : nullptr;
   MatrixT<T>* gact = ga ? &tape.grad_buffer(aid) : nullptr;
   // Rows of one state never share a gradient row with another state: split by state.
-  detail::parallel_rows(rows, Eigen::Index(k) * a_size * samples, [&](Eigen::Index begin, Eigen::Index count) {
+  parallel_rows(rows, Eigen::Index(k) * a_size * samples, [&](Eigen::Index begin, Eigen::Index count) {
     for (Eigen::Index s = begin; s < begin + count; ++s)
       for (int j = 0; j < samples; ++j) {
         const Eigen::Index r = j * rows + s;
@@ -71,7 +71,7 @@ BasicVar<T> option_log_prob(BasicVar<T> mean, BasicVar<T> stddev, BasicVar<T> ac
     throw std::invalid_argument("option_log_prob: " + std::to_string(actions.rows()) +
                                 " action rows are not a multiple of " + std::to_string(rows) + " states");
   const BasicVar<T> inputs[] = {mean, stddev, actions};
-  detail::Node<T>& n = tape.push_node(&option_log_prob_backward<T>, std::span<const BasicVar<T>>(inputs));
+  TapeNode<T>& n = tape.push_node(&option_log_prob_backward<T>, std::span<const BasicVar<T>>(inputs));
   const int samples = actions.rows() / rows;
   const int a_size = actions.cols();
   n.i0 = k;
@@ -86,7 +86,7 @@ BasicVar<T> option_log_prob(BasicVar<T> mean, BasicVar<T> stddev, BasicVar<T> ac
   n.value.resize(actions.rows(), k);
   const T half_log_2pi = T(0.5) * std::log(T(2) * std::numbers::pi_v<T>);
   const T norm = T(a_size) * half_log_2pi;
-  detail::parallel_rows(rows, Eigen::Index(k) * a_size * samples, [&](Eigen::Index begin, Eigen::Index count) {
+  parallel_rows(rows, Eigen::Index(k) * a_size * samples, [&](Eigen::Index begin, Eigen::Index count) {
     for (Eigen::Index s = begin; s < begin + count; ++s)
       for (int j = 0; j < samples; ++j) {
         const Eigen::Index r = j * rows + s;
@@ -110,7 +110,7 @@ Var option_log_prob(const PolicyOutput& policy, Var actions) {
 
 template <class T>
 BasicVar<T> controller_log_prob(BasicTape<T>& tape, const OptionLogits<T>& logits, int rows) {
-  detail::check_option_logits(logits, rows);
+  check_option_logits(logits, rows);
   if (!logits.controller) return tape.constant_expr(MatrixT<T>::Zero(rows, 1));
   return log_softmax(*logits.controller, Axis::Cols);
 }
@@ -139,7 +139,7 @@ void transition_row(const T* lc, const T* lb, const T* l1b, int p, int k, T* out
     return;
   }
   for (int o = 0; o < k; ++o) out[o] = lb[p] + lc[o];
-  out[p] = detail::log_add_exp(l1b[p], lb[p] + lc[p]);
+  out[p] = log_space::log_add_exp(l1b[p], lb[p] + lc[p]);
 }
 
 // Adds the gradient of transition_row (value in out, upstream g) to glc, glb, gl1b.
@@ -155,8 +155,8 @@ void transition_row_backward(const T* lc, const T* lb, const T* l1b, int p, int 
     glc[o] += g[o];
     glb[p] += g[o];
   }
-  const T stay = detail::exp_ratio(l1b[p], out[p]);
-  const T switch_in = detail::exp_ratio(lb[p] + lc[p], out[p]);
+  const T stay = log_space::exp_ratio(l1b[p], out[p]);
+  const T switch_in = log_space::exp_ratio(lb[p] + lc[p], out[p]);
   gl1b[p] += g[p] * stay;
   glb[p] += g[p] * switch_in;
   glc[p] += g[p] * switch_in;
@@ -165,14 +165,14 @@ void transition_row_backward(const T* lc, const T* lb, const T* l1b, int p, int 
 template <class T>
 struct TransitionScratch {
   int k;
-  detail::RowBlock<T> lc, lb, l1b;
+  RowBlock<T> lc, lb, l1b;
   explicit TransitionScratch(MatrixT<T>& aux, int k_)
       : k(k_), lc(aux.middleCols(0, k_)), lb(aux.middleCols(k_, k_)), l1b(aux.middleCols(2 * k_, k_)) {}
 };
 
 template <class T>
 void transition_backward(BasicTape<T>& tape, int id, bool all_pairs) {
-  detail::Node<T>& n = tape.node(id);
+  TapeNode<T>& n = tape.node(id);
   const bool has_c = n.index[0] != 0, has_t = n.index[1] != 0;
   const int k = static_cast<int>(n.aux.cols() / 3);
   const Eigen::Index rows = n.aux.rows();
@@ -188,7 +188,7 @@ void transition_backward(BasicTape<T>& tape, int id, bool all_pairs) {
                               &n.value(r, 0), &n.grad(r, 0), &glc(r, 0), &glb(r, 0), &gl1b(r, 0));
     }
   }
-  detail::option_log_terms_backward<T>(tape, id, 0, has_c, has_t, s.lc, s.lb, s.l1b, glc, glb, gl1b);
+  option_log_terms_backward<T>(tape, id, 0, has_c, has_t, s.lc, s.lb, s.l1b, glc, glb, gl1b);
 }
 
 template <class T>
@@ -202,18 +202,18 @@ void log_transition_from_backward(BasicTape<T>& tape, int id) {
 
 // Records a transition node: validates, pushes, fills the log terms.
 template <class T>
-detail::Node<T>& push_transition(BasicTape<T>& tape, const OptionLogits<T>& logits, int rows,
-                                 detail::BackwardFn<T> fn) {
-  detail::check_option_logits(logits, rows);
-  const std::vector<BasicVar<T>> inputs = detail::option_logit_inputs(logits);
+TapeNode<T>& push_transition(BasicTape<T>& tape, const OptionLogits<T>& logits, int rows,
+                                 BackwardFn<T> fn) {
+  check_option_logits(logits, rows);
+  const std::vector<BasicVar<T>> inputs = option_logit_inputs(logits);
   for (const BasicVar<T>& v : inputs)
     if (v.tape != &tape) throw std::invalid_argument("log_transition: logits live on another tape");
-  detail::Node<T>& n = tape.push_node(fn, std::span<const BasicVar<T>>(inputs));
+  TapeNode<T>& n = tape.push_node(fn, std::span<const BasicVar<T>>(inputs));
   const int k = logits.num_options;
   n.index.assign({logits.controller ? 1 : 0, logits.termination ? 1 : 0});
   n.aux.resize(rows, 3 * k);
   TransitionScratch<T> s(n.aux, k);
-  detail::option_log_terms(logits, s.lc, s.lb, s.l1b);
+  option_log_terms(logits, s.lc, s.lb, s.l1b);
   return n;
 }
 
@@ -221,7 +221,7 @@ detail::Node<T>& push_transition(BasicTape<T>& tape, const OptionLogits<T>& logi
 
 template <class T>
 BasicVar<T> log_transition(BasicTape<T>& tape, const OptionLogits<T>& logits, int rows) {
-  detail::Node<T>& n = push_transition(tape, logits, rows, &log_transition_backward<T>);
+  TapeNode<T>& n = push_transition(tape, logits, rows, &log_transition_backward<T>);
   const int k = logits.num_options;
   TransitionScratch<T> s(n.aux, k);
   n.value.resize(rows, k * k);
@@ -238,7 +238,7 @@ BasicVar<T> log_transition_from(BasicTape<T>& tape, const OptionLogits<T>& logit
     if (p < -1 || p >= k)
       throw std::invalid_argument("log_transition_from: previous option " + std::to_string(p) + " outside [-1, " +
                                   std::to_string(k) + ")");
-  detail::Node<T>& n = push_transition(tape, logits, rows, &log_transition_from_backward<T>);
+  TapeNode<T>& n = push_transition(tape, logits, rows, &log_transition_from_backward<T>);
   n.index2.assign(previous.begin(), previous.end());
   TransitionScratch<T> s(n.aux, k);
   n.value.resize(rows, k);

@@ -1,5 +1,5 @@
 // The online option draw (see option_sampling.hpp).
-#include "ho2/inference/option_sampling.hpp"
+#include "ho2/options/option_sampling.hpp"
 
 #include <stdexcept>
 #include <string>

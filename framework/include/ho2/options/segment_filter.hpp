@@ -1,7 +1,7 @@
 #pragma once
 // Glue from the InferenceEngine interface to the option filter: checks a replayed
 // segment against its policy output and builds the filter's input.
-#include "ho2/inference/option_filter.hpp"
+#include "ho2/options/option_filter.hpp"
 #include "ho2/inference_engine.hpp"
 
 namespace ho2 {

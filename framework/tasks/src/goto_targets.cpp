@@ -1,4 +1,4 @@
-#include "ho2/sim/goto_targets.hpp"
+#include "ho2/tasks/goto_targets.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -1,10 +1,10 @@
 // Glue from SegmentInput to the option filter (see segment_filter.hpp).
-#include "ho2/inference/segment_filter.hpp"
+#include "ho2/options/segment_filter.hpp"
 
 #include <stdexcept>
 #include <string>
 
-#include "ho2/policy/option_math.hpp"
+#include "ho2/options/option_math.hpp"
 
 namespace ho2 {
 

@@ -11,9 +11,9 @@
 #include "ho2/ad/serialization.hpp"
 #include "ho2/conformance.hpp"
 #include "run_check.hpp"
-#include "ho2/inference/option_filter.hpp"
-#include "ho2/inference/option_sampling.hpp"
-#include "ho2/inference/segment_filter.hpp"
+#include "ho2/options/option_filter.hpp"
+#include "ho2/options/option_sampling.hpp"
+#include "ho2/options/segment_filter.hpp"
 #include "ho2/inference_engine.hpp"
 #include "ho2/optimizer.hpp"
 #include "ho2/policy_head.hpp"
@@ -72,7 +72,7 @@ class LinearOptionPolicy final : public PolicyHead {
   std::optional<Linear> termination_;
 };
 
-// The exact filtered posterior (ho2/inference/option_filter.hpp).
+// The exact filtered posterior (ho2/options/option_filter.hpp).
 class ForwardInference final : public InferenceEngine {
  public:
   Var log_posterior(Tape& tape, const SegmentInput& input) override {

@@ -1,5 +1,5 @@
 // OptionNetwork (see option_network.hpp).
-#include "ho2/policy/option_network.hpp"
+#include "ho2/options/option_network.hpp"
 
 #include <algorithm>
 #include <cmath>

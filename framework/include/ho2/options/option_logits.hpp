@@ -24,7 +24,7 @@ inline OptionLogits<float> option_logits(const PolicyOutput& p) {
   return OptionLogits<float>{p.num_options, p.controller_logits, p.termination_logits};
 }
 
-namespace detail {
+// Helpers for fused option ops (option_math, the option filter, an engine's own op).
 
 // A rows x cols window of a row-major matrix (e.g. a column block of node scratch).
 template <class T>
@@ -54,5 +54,4 @@ void option_log_terms_backward(BasicTape<T>& tape, int id, int first, bool has_c
                                ConstRowBlock<T> lc, ConstRowBlock<T> lb, ConstRowBlock<T> l1b, const MatrixT<T>& glc,
                                const MatrixT<T>& glb, const MatrixT<T>& gl1b);
 
-}  // namespace detail
 }  // namespace ho2

@@ -1,5 +1,5 @@
 // NetworkPolicyHead (see network_policy_head.hpp).
-#include "ho2/policy/network_policy_head.hpp"
+#include "ho2/options/network_policy_head.hpp"
 
 namespace ho2 {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-namespace ho2::detail {
+namespace ho2::log_space {
 
 template <class T>
 constexpr T neg_inf() {
@@ -55,4 +55,4 @@ void log_softmax_row_backward(const T* logp, const T* g, T* grad, int k) {
   for (int i = 0; i < k; ++i) grad[i] += g[i] - std::exp(logp[i]) * gs;
 }
 
-}  // namespace ho2::detail
+}  // namespace ho2::log_space

@@ -3,7 +3,7 @@
 // head lists in its own table (names are shared so configs read the same across
 // heads), and the OptionNetworkConfig they resolve to. Defaults: HO2 paper, Tables 3-4.
 #include "ho2/abi.hpp"
-#include "ho2/policy/option_network.hpp"
+#include "ho2/options/option_network.hpp"
 #include "ho2/settings.hpp"
 
 namespace ho2::policy_settings {
@@ -63,21 +63,21 @@ inline constexpr SettingSpec kOptionGroups = {"option_groups",
                                               0.0,
                                               0.0,
                                               "observation groups the options see (information asymmetry); empty = all",
-                                              nullptr};
+                                              "@observation_groups"};
 inline constexpr SettingSpec kControllerGroups = {"controller_groups",
                                                   SettingType::StringList,
                                                   "[]",
                                                   0.0,
                                                   0.0,
                                                   "observation groups the controller sees; empty = all",
-                                                  nullptr};
+                                                  "@observation_groups"};
 inline constexpr SettingSpec kTerminationGroups = {"termination_groups",
                                                    SettingType::StringList,
                                                    "[]",
                                                    0.0,
                                                    0.0,
                                                    "observation groups the terminations see; empty = all",
-                                                   nullptr};
+                                                   "@observation_groups"};
 
 // The network configuration from a head's resolved settings. Keys a head did not
 // declare keep their defaults (the gaussian head has no num_options: K = 1; no
