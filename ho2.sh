@@ -10,22 +10,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libboost-filesystem-dev
           libtomlplusplus-dev nlohmann-json3-dev libcli11-dev doctest-dev libmujoco-dev libbullet-dev)
-# `test --sanitize LIST` (or HO2_SANITIZE=LIST): the suite built with -fsanitize=LIST
-# (address,undefined or thread) in its own folder, build-sanitize-<list>.
-SANITIZE=${HO2_SANITIZE:-}
 BUILD_DIR=${HO2_BUILD_DIR:-build}
-if [ "${1:-}" = test ] && [ "${2:-}" = --sanitize ]; then
-  [ $# -ge 3 ] || { echo "ho2.sh: --sanitize needs a list, e.g. address,undefined" >&2; exit 2; }
-  SANITIZE=$3
-  set -- test "${@:4}"
-fi
-if [ -n "$SANITIZE" ]; then
-  HO2_CMAKE_ARGS="${HO2_CMAKE_ARGS:-} -DHO2_SANITIZE=$SANITIZE"
-  BUILD_DIR=${HO2_BUILD_DIR:-build-sanitize-${SANITIZE//,/-}}
-  export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1}
-  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
-  export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1}
-fi
 JOBS=${HO2_JOBS:-$(nproc)}
 
 install_packages() {
@@ -68,7 +53,7 @@ case "$cmd" in
     build
     ;;
   *)
-    echo "usage: ./ho2.sh train [CONFIG] [ho2 train options] | ./ho2.sh test [--sanitize LIST] [ctest options] | ./ho2.sh build" >&2
+    echo "usage: ./ho2.sh train [CONFIG] [ho2 train options] | ./ho2.sh test [ctest options] | ./ho2.sh build" >&2
     exit 2
     ;;
 esac

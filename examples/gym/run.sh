@@ -8,8 +8,8 @@
 # SEEDS      seeds per task and algorithm (default 1)
 # TASKS      gym bodies (default "hopper halfcheetah walker2d ant")
 # ALGOS      algorithms (default "mpo rhpo ho2 ho2_limited_switches")
-# SETS       further overrides for every run, space-separated section.key=value
-#            (e.g. SETS="runner.learner_steps_per_env_step=0.125")
+# SETS       further overrides for every run (resumed ones too), space-separated
+#            section.key=value (e.g. SETS="runner.learner_steps_per_env_step=0.125")
 # AT         x values of the table (default 100000,300000,1000000)
 # OUT        the folder of the runs (default runs/gym); an existing one is continued:
 #            a finished run is not trained again, an unfinished one resumes from its
@@ -52,7 +52,7 @@ for task in $tasks; do
       budget=$(budget_of "$config" "${sets[@]}")
       if [ "$(trained_steps "$run")" -ge "$budget" ]; then continue; fi
       if compgen -G "$run/checkpoints/ckpt-*.ho2ckpt" > /dev/null; then
-        "$HO2" train --resume "$run"
+        "$HO2" train --resume "$run" "${sets[@]}"
       else
         rm -rf "$run"
         "$HO2" train "$config" --out "$run" "${sets[@]}"

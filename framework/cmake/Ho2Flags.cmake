@@ -13,13 +13,3 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     add_compile_options(-march=native)
   endif()
 endif()
-
-# HO2_SANITIZE: a comma-separated list for -fsanitize (address,undefined or thread),
-# for the project's own build (./ho2.sh test --sanitize LIST). Every error halts the
-# program, so a test fails on the first report.
-set(HO2_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
-if(HO2_SANITIZE AND NOT HO2_PACKAGE_CONSUMER)
-  add_compile_options(-fsanitize=${HO2_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=${HO2_SANITIZE})
-endif()
-

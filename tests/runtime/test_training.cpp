@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -100,6 +101,48 @@ TEST_CASE("sync mode: resuming from a checkpoint equals the uninterrupted run") 
   CHECK(end_full.target_policy == end_resumed.target_policy);
   CHECK(end_full.optimizer == end_resumed.optimizer);
   CHECK(learning_rows(full / "metrics.csv") == learning_rows(resumed / "metrics.csv"));
+}
+
+namespace {
+
+// Trains a sync run whose checkpoints hold no replay and resumes it from the first
+// one in `mode`, into a folder of its own.
+TrainSummary resume_without_replay(const std::string& mode, CheckpointState& mid) {
+  const fs::path full = fs::temp_directory_path() / "ho2_test_training_noreplay_full";
+  if (!fs::exists(full / "checkpoints"))
+    train(config({"runner.env_steps=2400", "runner.checkpoint_every=1000", "runner.eval_every=2400"}), full);
+  std::vector<fs::path> checkpoints;
+  for (const auto& f : fs::directory_iterator(full / "checkpoints")) checkpoints.push_back(f.path());
+  std::sort(checkpoints.begin(), checkpoints.end());
+  REQUIRE(checkpoints.size() >= 2);
+  mid = read_checkpoint(checkpoints.front());
+  REQUIRE(mid.replay.empty());
+  const fs::path resumed = fresh_dir("noreplay_" + mode);
+  fs::create_directories(resumed / "checkpoints");
+  fs::copy(checkpoints.front(), resumed / "checkpoints");
+  return train(load_experiment_text(mid.config_toml, resumed / "config.toml", {"runner.mode=" + mode}), resumed, mid);
+}
+
+}  // namespace
+
+TEST_CASE("a run resumed without its replay keeps to the learner ratio once the replay is refilled") {
+  // pointmass.toml: 0.25 learner steps per env step, min_replay 500, episodes of 30
+  // steps. The resumed run refills 500 to 530 transitions (they arrive per episode),
+  // then learns 0.25 per env step on top of the steps it had: it neither waits until
+  // the ratio has earned those again nor lets the actors run on without learning.
+  fresh_dir("noreplay_full");
+  CheckpointState mid;
+  const auto due = [&](int refill) { return mid.learner_steps + (2400 - (mid.env_steps + refill)) / 4; };
+  const TrainSummary sync = resume_without_replay("sync", mid);
+  REQUIRE(mid.learner_steps >= 100);
+  CHECK(sync.env_steps == 2400);
+  CHECK(sync.learner_steps <= due(500));
+  CHECK(sync.learner_steps >= due(530));
+  // Async: the actors run at most 100 learner steps (kSlack) ahead of the learner.
+  const TrainSummary async = resume_without_replay("async", mid);
+  CHECK(async.env_steps == 2400);
+  CHECK(async.learner_steps <= due(500));
+  CHECK(async.learner_steps >= due(530) - 101);
 }
 
 TEST_CASE("a corrupt or truncated checkpoint is rejected whole") {

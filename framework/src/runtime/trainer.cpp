@@ -145,7 +145,18 @@ class Run {
         std::floor(static_cast<double>(env_steps_ - learn_start_) * runner_.get_float("learner_steps_per_env_step")));
   }
   void maybe_start_learning() {
-    if (learn_start_ < 0 && replay_.transitions() >= runner_.get_int("min_replay")) learn_start_ = env_steps_;
+    if (learn_start_ < 0 && replay_.transitions() >= runner_.get_int("min_replay"))
+      learn_start_ = learning_start_for(env_steps_);
+  }
+  // The env step the learner's due steps count from when learning starts at `step`.
+  // The learner steps already done (a run resumed without its replay) count as due
+  // from then on: otherwise the learner would wait until the ratio had earned them
+  // again, while the actors, held only by that ratio, ran on without it.
+  std::int64_t learning_start_for(std::int64_t step) const {
+    const double ratio = runner_.get_float("learner_steps_per_env_step");
+    const std::int64_t done = learner_steps_;
+    if (ratio <= 0 || done == 0) return step;
+    return std::max<std::int64_t>(0, step - static_cast<std::int64_t>(std::ceil(static_cast<double>(done) / ratio)));
   }
   void learner_step() {
     replay_.sample(static_cast<int>(runner_.get_int("segment_length")), static_cast<int>(runner_.get_int("batch_size")),
@@ -418,7 +429,7 @@ class Run {
           // Learning starts at the step the replay first holds min_replay transitions.
           std::int64_t not_started = -1;
           if (learn_start_atomic_.load() < 0 && replay_.transitions() >= min_replay)
-            learn_start_atomic_.compare_exchange_strong(not_started, step + 1);
+            learn_start_atomic_.compare_exchange_strong(not_started, learning_start_for(step + 1));
         }
       });
     }
