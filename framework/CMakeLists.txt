@@ -7,6 +7,11 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/ho2/version.hp
 file(GLOB_RECURSE framework_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ho2_framework SHARED ${framework_sources})
 add_library(ho2::framework ALIAS ho2_framework)
+# The AVX2 kernel set (src/ad/gemm_kernels.hpp) stays AVX2 in a -march=native build on
+# an AVX-512 CPU too: its #pragma GCC target adds to the command line's instruction sets.
+if(HO2_NATIVE)
+  set_source_files_properties(src/ad/gemm_avx2.cpp PROPERTIES COMPILE_OPTIONS -mno-avx512f)
+endif()
 set_target_properties(ho2_framework PROPERTIES OUTPUT_NAME ho2 EXPORT_NAME framework
                                                VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(ho2_framework PUBLIC

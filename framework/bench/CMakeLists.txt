@@ -35,3 +35,37 @@ add_executable(bench_actors bench_actors.cpp)
 target_link_libraries(bench_actors PRIVATE ho2_framework)
 target_compile_definitions(bench_actors PRIVATE HO2_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bench_actors mujoco bullet options forward mpo)
+
+# Single-precision GEMM rates on the learner's shapes: ho2's kernels next to the
+# packaged OpenBLAS, BLIS and oneDNN (docs/benchmarks.md). Each library is optional
+# and linked into bench_gemm alone; one not found is left out, and bench_gemm names
+# its Debian package. OpenBLAS comes first on the link line: BLIS defines the same
+# BLAS and CBLAS names (bench_gemm calls BLIS by its own, bli_sgemm).
+add_executable(bench_gemm bench_gemm.cpp bench_gemm_openblas.cpp bench_gemm_blis.cpp bench_gemm_onednn.cpp)
+target_link_libraries(bench_gemm PRIVATE ho2_framework)
+# detail::elu (framework/src/ad/elu.hpp) for the libraries' unfused linear_elu
+target_include_directories(bench_gemm PRIVATE ${PROJECT_SOURCE_DIR}/framework/src/ad)
+find_package(OpenBLAS CONFIG QUIET)
+if(OpenBLAS_FOUND)
+  target_include_directories(bench_gemm SYSTEM PRIVATE ${OpenBLAS_INCLUDE_DIRS})
+  target_link_libraries(bench_gemm PRIVATE ${OpenBLAS_LIBRARIES})
+  target_compile_definitions(bench_gemm PRIVATE HO2_BENCH_HAS_OPENBLAS=1)
+else()
+  message(STATUS "bench_gemm without OpenBLAS (apt-get install libopenblas-dev)")
+endif()
+find_path(HO2_BLIS_INCLUDE_DIR blis.h PATH_SUFFIXES x86_64-linux-gnu/blis-openmp blis)
+find_library(HO2_BLIS_LIBRARY blis PATH_SUFFIXES blis-openmp)
+if(HO2_BLIS_INCLUDE_DIR AND HO2_BLIS_LIBRARY)
+  target_include_directories(bench_gemm SYSTEM PRIVATE ${HO2_BLIS_INCLUDE_DIR})
+  target_link_libraries(bench_gemm PRIVATE ${HO2_BLIS_LIBRARY})
+  target_compile_definitions(bench_gemm PRIVATE HO2_BENCH_HAS_BLIS=1)
+else()
+  message(STATUS "bench_gemm without BLIS (apt-get install libblis-dev)")
+endif()
+find_package(dnnl CONFIG QUIET)
+if(dnnl_FOUND)
+  target_link_libraries(bench_gemm PRIVATE DNNL::dnnl)
+  target_compile_definitions(bench_gemm PRIVATE HO2_BENCH_HAS_ONEDNN=1)
+else()
+  message(STATUS "bench_gemm without oneDNN (apt-get install libdnnl-dev)")
+endif()

@@ -1,6 +1,7 @@
 // `ho2`: the command-line front end of the framework.
 #include <cstdlib>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
@@ -12,9 +13,18 @@ int main(int argc, char** argv) {
   // Actor threads share the cores with the learner's OpenMP team: idle OpenMP
   // threads must sleep rather than spin, or they starve the actors.
   setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+  // A bad HO2_KERNELS fails every command at once, not at a run's first product.
+  try {
+    ho2::detail::gemm_kernels();
+  } catch (const std::runtime_error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return ho2::kUsageError;
+  }
   CLI::App app{"ho2 " HO2_VERSION_STRING ": hierarchical off-policy option learning (HO2, RHPO, MPO)"};
   app.set_version_flag("--version", [] {
-    return std::string("ho2 ") + HO2_VERSION_STRING + "\nkernels: " + ho2::detail::gemm_kernels();
+    const char* forced = std::getenv("HO2_KERNELS");
+    return std::string("ho2 ") + HO2_VERSION_STRING + "\nkernels: " + ho2::detail::gemm_kernels() +
+           (forced != nullptr && *forced != '\0' ? " (HO2_KERNELS)" : " (the best this CPU has)");
   });
   app.require_subcommand(1);
   ho2::Action action;

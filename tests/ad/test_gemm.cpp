@@ -1,6 +1,6 @@
 // The tape's matrix product (ho2/ad/gemm.hpp): the single-precision packed kernel and
 // the Eigen path against double-precision products, on shapes that hit every edge of
-// the 12 x 32 register tile and the 256-deep blocking, with and without transposes,
+// the 12 x 32 (AVX-512) and 6 x 16 (AVX2) register tiles and the 256-deep blocking, with and without transposes,
 // accumulating or starting from a bias row or matrix, on strided views; thread-count
 // independence; the product ops wired through it.
 #include "ho2/ad/ad.hpp"
@@ -29,7 +29,8 @@ struct Shape {
 // at and past one vector, rows past a 16-row block).
 const Shape kShapes[] = {{1, 1, 1},    {3, 5, 7},     {12, 32, 256}, {37, 45, 300},  {64, 16, 64},
                          {13, 33, 513}, {256, 256, 256}, {300, 3, 256}, {5, 200, 90}, {17, 1, 16},
-                         {131, 2, 33},  {50, 4, 257},  {9, 7, 15},    {23, 11, 100}, {40, 15, 48}};
+                         {131, 2, 33},  {50, 4, 257},  {9, 7, 15},    {23, 11, 100}, {40, 15, 48},
+                         {27, 40, 70}};
 
 Matrix random_float(Rng& rng, int rows, int cols) {
   Matrix m(rows, cols);
@@ -237,10 +238,10 @@ void check_linear_elu_head(int m, int n, int k, int heads, bool bias_matrix, boo
                                        plain_tape.constant(hw), plain_tape.constant(hb), std::span<const int>(head));
   CHECK(fused_tape.size() == 6);  // five leaves and one node: the hidden layer is not a node
   const double error = (fused_tape.value(fused) - plain_tape.value(plain)).template cast<double>().cwiseAbs().maxCoeff();
-  // The fused head sums each row like the AVX-512 narrow kernel does; Eigen's
+  // The fused head sums each row like the kernel set's narrow kernel does; Eigen's
   // product of the hidden layer by the head column sums in another order.
   const double scale = std::max(1.0, double(plain_tape.value(plain).cwiseAbs().maxCoeff()));
-  if (exact && std::string(detail::gemm_kernels()) == "avx512")
+  if (exact && std::string(detail::gemm_kernels()) != "eigen")
     CHECK(error == 0.0);
   else
     CHECK(error <= 1e-5 * scale);
@@ -319,12 +320,12 @@ TEST_CASE("float multi_head_linear agrees with double values and gradients") {
 namespace ho2 {
 namespace {
 
-// The single-precision elu (its own exponential on AVX-512, elu.hpp) against double
-// precision, from below float's exp range to large positive values: a positive v
-// comes back unchanged, a negative one within 2^-24 of expm1(v) (half an ulp of the
-// -1 it approaches) on AVX-512 and within 2^-23 through Eigen's exponential (without
-// FMA, as in a portable build, it is off by up to 1.04 * 2^-24), and -inf, inf and NaN
-// are handled (-1, inf, NaN). Values are dense in [-2, 0), where the exponential's
+// The single-precision elu (its own exponential with the AVX-512 and AVX2 kernels,
+// elu_vector.hpp) against double precision, from below float's exp range to large
+// positive values: a positive v comes back unchanged, a negative one within 2^-24 of
+// expm1(v) (half an ulp of the -1 it approaches) with those kernels and within 2^-23
+// through Eigen's exponential (without FMA, as in a portable build, it is off by up
+// to 1.04 * 2^-24), and -inf, inf and NaN are handled (-1, inf, NaN). Values are dense in [-2, 0), where the exponential's
 // table and polynomial do their work.
 TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
   std::vector<float> v;
@@ -338,7 +339,7 @@ TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
   Tape tape;
   tape.set_requires_grad(false);
   const Matrix& y = tape.value(elu(tape.constant(Eigen::Map<const Matrix>(v.data(), 1, n))));
-  const double bound = std::ldexp(1.0, std::string(detail::gemm_kernels()) == "avx512" ? -24 : -23);
+  const double bound = std::ldexp(1.0, std::string(detail::gemm_kernels()) != "eigen" ? -24 : -23);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double x = v[std::size_t(i)];
     const double exact = x > 0 ? x : std::expm1(x);

@@ -63,6 +63,8 @@ void BasicAdam<T>::save(std::ostream& os) const {
 template <class T>
 void BasicAdam<T>::load(std::istream& is) {
   TensorArchive<T> archive = read_tensor_archive<T>(is, "adam");
+  // The step count: 2^53 is beyond any run, and step() counts on from it without overflowing.
+  if (archive.metadata > std::uint64_t(1) << 53) throw SerializationError("adam state: implausible step count");
   std::vector<std::string> names;
   std::vector<std::pair<Eigen::Index, Eigen::Index>> shapes;
   for (const BasicParameter<T>& p : *params_) {

@@ -26,10 +26,11 @@ struct TanhOp {
   }
 };
 struct EluOp {
-  // x for x > 0, exp(x) - 1 otherwise (elu.hpp, the same values as linear_elu's fused
-  // epilogue); derivative exp(min(x, 0)), branch-free so that it vectorises (select()
-  // and expm1() both fall back to scalar code, ~30x slower).
-  template <class X> static auto f(const X& x) { return x.unaryExpr(detail::EluFunctor<Scalar<X>>{}); }
+  // x for x > 0, exp(x) - 1 otherwise, over contiguous entries (elu.hpp: the chosen
+  // kernels' elu, the same values as linear_elu's fused epilogue); derivative
+  // exp(min(x, 0)), branch-free so that it vectorises (select() and expm1() both fall
+  // back to scalar code, ~30x slower).
+  template <class T> static void entries(const T* x, T* y, Eigen::Index n) { detail::elu(x, y, n); }
   template <class X, class Y, class G> static auto df(const X& x, const Y&, const G& g) {
     return g * x.min(Scalar<X>(0)).exp();
   }
@@ -92,7 +93,10 @@ BasicVar<T> unary(BasicVar<T> x) {
   const MatrixT<T>& xv = tape.value(x.id);
   n.value.resize(xv.rows(), xv.cols());
   parallel_rows(xv.rows(), xv.cols(), [&](Eigen::Index b, Eigen::Index c) {
-    n.value.middleRows(b, c).array() = Op::f(xv.middleRows(b, c).array());
+    if constexpr (requires { Op::entries(xv.data(), n.value.data(), c); })
+      Op::entries(xv.data() + b * xv.cols(), n.value.data() + b * xv.cols(), c * xv.cols());
+    else
+      n.value.middleRows(b, c).array() = Op::f(xv.middleRows(b, c).array());
   });
   return tape.last();
 }

@@ -1,12 +1,12 @@
 #pragma once
 // The tape's matrix product: C = op(A) op(B) (+ C), op = identity or transpose, on
-// row-major blocks. Single precision on an AVX-512 build runs a packed register-tile
-// kernel (a 12 x 32 tile of C in 24 vector registers; 190-203 GFLOP/s on 512 x 256 x
-// 256 against 95-135 for Eigen 3.4's 48 x 4 kernel on one core, docs/benchmarks.md).
-// Outputs narrower than one vector (n < 16) have a kernel of their own that vectorises
-// along the depth or along the rows. Double precision, other CPUs and tiny products go
-// through Eigen. Either way the result does not depend on the thread count: every
-// entry of C is summed in the same order by one thread.
+// row-major blocks. Single precision runs the kernels chosen at run time from the CPU
+// (HO2_KERNELS overrides): a packed register-tile kernel, 12 x 32 on AVX-512 or 6 x 16
+// on AVX2 + FMA, with a kernel of its own for outputs narrower than 16 columns that
+// vectorises along the depth or along the rows (docs/benchmarks.md has their rates
+// against Eigen, OpenBLAS, BLIS and oneDNN). Double precision, CPUs without AVX2 and
+// tiny products go through Eigen. Either way the result does not depend on the
+// thread count: every entry of C is summed in the same order by one thread.
 #include "ho2/ad/tape.hpp"
 
 #include <type_traits>
@@ -31,8 +31,10 @@ MatrixView<T> view(MatrixT<T>& m) {
 }
 enum class Op { kNone, kTranspose };
 
-// The single-precision kernels of this build: "avx512" (the packed and narrow
-// kernels) or "eigen" (Eigen 3.4's, where the build targets no AVX-512 CPU).
+// The single-precision kernels this process runs: "avx512", "avx2" (the packed and
+// narrow kernels of that instruction set) or "eigen" (Eigen 3.4's). The best the CPU
+// has, or the one the environment variable HO2_KERNELS names; throws
+// std::runtime_error when HO2_KERNELS names an unknown set or one the CPU lacks.
 // `ho2 --version` prints it.
 const char* gemm_kernels();
 
@@ -43,9 +45,9 @@ enum class Epilogue { kNone, kElu };  // kElu: v for v > 0, exp(v) - 1 otherwise
 // stored (the scalar head on a torso's last layer, fused with it): out[i] = bias[h] +
 // sum_j c(i, j) * weights[h * weight_stride + j] with h = head[i] (head null: h = 0),
 // summed like the narrow-output product of c by that column, so the result equals
-// that product bit for bit where both run the AVX-512 kernels. The packed kernel then
-// does not write c's final entries (c must still be a buffer of c's shape: earlier
-// depth blocks accumulate in it).
+// that product bit for bit where both run the AVX-512 or the AVX2 kernels. The packed
+// kernel then does not write c's final entries (c must still be a buffer of c's
+// shape: earlier depth blocks accumulate in it).
 template <class T>
 struct RowDot {
   const T* weights;
