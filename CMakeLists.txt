@@ -6,6 +6,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 option(HO2_NATIVE "Generate code for this machine's CPU (-march=native)" ON)
 option(HO2_BUILD_TESTS "Build the test suite" ON)
+set(HO2_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread (empty: none)")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

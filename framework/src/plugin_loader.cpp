@@ -19,6 +19,7 @@
 #include "ho2/inference_engine.hpp"
 #include "ho2/optimizer.hpp"
 #include "ho2/plugin_api.hpp"
+#include "ho2/plugin_manifest.hpp"
 #include "ho2/policy_head.hpp"
 #include "ho2/simulator.hpp"
 #include "ho2/text.hpp"
@@ -83,8 +84,6 @@ bool is_elf_shared_object(const fs::path& file) {
   const int type = little ? header[16] | (header[17] << 8) : (header[16] << 8) | header[17];
   return type == 3;  // ET_DYN
 }
-
-std::string str(const char* s) { return s ? s : ""; }
 
 // The folder libho2.so was loaded from.
 fs::path framework_library_dir() {
@@ -166,6 +165,120 @@ std::string describe(const BuildFingerprint& fingerprint) {
   return out;
 }
 
+namespace {
+
+bool is_known_kind(PluginKind kind) {
+  return static_cast<std::uint32_t>(kind) <= static_cast<std::uint32_t>(PluginKind::Optimizer);
+}
+bool is_known_type(SettingType type) {
+  return static_cast<std::uint32_t>(type) <= static_cast<std::uint32_t>(SettingType::StringList);
+}
+// ASCII only: the name becomes part of an exported symbol, whatever the locale.
+bool is_identifier(const std::string& s) {
+  const auto letter = [](char c) { return c == '_' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
+  return !s.empty() && letter(s[0]) &&
+         std::all_of(s.begin(), s.end(), [&](char c) { return letter(c) || (c >= '0' && c <= '9'); });
+}
+
+// The descriptor checks of read_manifest; every failure is NotAnHo2Plugin naming the file.
+class ManifestChecker {
+ public:
+  explicit ManifestChecker(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw NotAnHo2Plugin(file_, "'" + file_ + "' has a corrupt manifest: " + what);
+  }
+  // A NUL-terminated text of at most `limit` characters (nullptr reads as empty).
+  // strnlen stops at limit + 1, so a string without its NUL is not followed further.
+  std::string text(const char* s, std::size_t limit, const std::string& what) const {
+    if (s == nullptr) return {};
+    const std::size_t length = strnlen(s, limit + 1);
+    if (length > limit) fail(what + " is longer than " + std::to_string(limit) + " characters");
+    return std::string(s, length);
+  }
+
+  PluginInfo plugin(const PluginDescriptor& d, std::uint32_t index) const {
+    const std::string where = "plugin " + std::to_string(index);
+    if (!is_known_kind(d.kind))
+      fail(where + " has the unknown kind " + std::to_string(static_cast<std::uint32_t>(d.kind)));
+    PluginInfo info;
+    info.kind = d.kind;
+    info.name = text(d.name, kMaxPluginNameLength, where + "'s name");
+    if (!is_identifier(info.name)) fail(where + "'s name '" + info.name + "' is not a C identifier");
+    const std::string plugin = std::string(kind_name(d.kind)) + " '" + info.name + "'";
+    info.version = text(d.version, kMaxManifestTextLength, plugin + ": the version");
+    info.description = text(d.description, kMaxManifestTextLength, plugin + ": the description");
+    check_settings(d, plugin);
+    info.settings = make_schema(d.settings, d.num_settings);
+    return info;
+  }
+
+ private:
+  void check_settings(const PluginDescriptor& d, const std::string& plugin) const {
+    if (d.num_settings > kMaxSettingsPerPlugin)
+      fail(plugin + " declares " + std::to_string(d.num_settings) + " settings (at most " +
+           std::to_string(kMaxSettingsPerPlugin) + ")");
+    if (d.num_settings > 0 && d.settings == nullptr)
+      fail(plugin + " declares " + std::to_string(d.num_settings) + " settings but no settings table");
+    for (std::uint32_t i = 0; i < d.num_settings; ++i) {
+      const SettingSpec& s = d.settings[i];
+      const std::string name = text(s.name, kMaxPluginNameLength, plugin + ": the name of setting " + std::to_string(i));
+      if (name.empty()) fail(plugin + ": setting " + std::to_string(i) + " has no name");
+      const std::string setting = plugin + ": setting '" + name + "'";
+      if (!is_known_type(s.type))
+        fail(setting + " has the unknown type " + std::to_string(static_cast<std::uint32_t>(s.type)));
+      text(s.default_toml, kMaxManifestTextLength, setting + ": the default");
+      text(s.meaning, kMaxManifestTextLength, setting + ": the meaning");
+      text(s.choices, kMaxManifestTextLength, setting + ": the choices");
+    }
+  }
+
+  std::string file_;
+};
+
+}  // namespace
+
+ManifestContents read_manifest(const PluginManifest& manifest, const fs::path& path) {
+  const std::string file = path.string();
+  if (manifest.magic != kManifestMagic)
+    throw NotAnHo2Plugin(file, "'" + file + "' exports " + kManifestSymbol + " but its magic number is wrong");
+  if (manifest.abi_version != kAbiVersion) {
+    // Only the version string is read from a manifest of another ABI: its third
+    // field in every layout so far; shown cut short rather than followed far.
+    const char* version = manifest.framework_version;
+    const std::string shown = version ? std::string(version, strnlen(version, 64)) : "";
+    throw AbiMismatch(file, "'" + file + "' was built for ho2 plugin ABI " + std::to_string(manifest.abi_version) +
+                                " (framework " + shown + "); this framework (" + HO2_VERSION_STRING + ") has ABI " +
+                                std::to_string(kAbiVersion) + ": rebuild the plugin");
+  }
+  // Same ABI version, so the manifest has the fingerprint.
+  if (const auto diff = fingerprint_mismatches(manifest.build, kFrameworkFingerprint); !diff.empty()) {
+    std::string fields;
+    for (const auto& d : diff) fields += (fields.empty() ? "" : "; ") + d;
+    throw AbiMismatch(file, "plugin '" + file + "' was built with " + fields +
+                                ": rebuild the plugin with the framework's compile flags "
+                                "(find_package(ho2) and ho2_add_plugin apply them)");
+  }
+  const ManifestChecker check(file);
+  ManifestContents out;
+  out.framework_version = check.text(manifest.framework_version, kMaxManifestTextLength, "the framework version");
+  out.fingerprint = manifest.build;
+  if (manifest.num_plugins > kMaxPluginsPerLibrary)
+    check.fail("it declares " + std::to_string(manifest.num_plugins) + " plugins (at most " +
+               std::to_string(kMaxPluginsPerLibrary) + ")");
+  if (manifest.num_plugins > 0 && manifest.plugins == nullptr)
+    check.fail("it declares " + std::to_string(manifest.num_plugins) + " plugins but no descriptors");
+  for (std::uint32_t i = 0; i < manifest.num_plugins; ++i) {
+    PluginInfo info = check.plugin(manifest.plugins[i], i);
+    info.file = path;
+    for (const PluginInfo& earlier : out.plugins)
+      if (earlier.kind == info.kind && earlier.name == info.name)
+        check.fail(std::string(kind_name(info.kind)) + " '" + info.name + "' is declared twice");
+    out.plugins.push_back(std::move(info));
+  }
+  return out;
+}
+
 PluginLibrary::PluginLibrary(fs::path file) : file_(std::move(file)), impl_(std::make_shared<Impl>()) {}
 
 std::shared_ptr<PluginLibrary> PluginLibrary::open(const fs::path& path) {
@@ -187,39 +300,17 @@ std::shared_ptr<PluginLibrary> PluginLibrary::open(const fs::path& path) {
     throw NotAnHo2Plugin(file.string(), "'" + file.string() + "' is a shared library but not an ho2 plugin (it exports no " +
                                             kManifestSymbol + ")");
   // The manifest is constant-initialised plain data: reading it runs no plugin code.
-  const auto& manifest = lib->impl_->library.get_alias<const PluginManifest>(kManifestSymbol);
-  if (manifest.magic != kManifestMagic)
-    throw NotAnHo2Plugin(file.string(), "'" + file.string() + "' exports " + kManifestSymbol + " but its magic number is wrong");
-  if (manifest.abi_version != kAbiVersion)
-    throw AbiMismatch(file.string(), "'" + file.string() + "' was built for ho2 plugin ABI " +
-                                         std::to_string(manifest.abi_version) + " (framework " +
-                                         str(manifest.framework_version) + "); this framework (" + HO2_VERSION_STRING +
-                                         ") has ABI " + std::to_string(kAbiVersion) + ": rebuild the plugin");
-  // Same ABI version, so the manifest has the fingerprint.
-  if (const auto diff = fingerprint_mismatches(manifest.build, kFrameworkFingerprint); !diff.empty()) {
-    std::string fields;
-    for (const auto& d : diff) fields += (fields.empty() ? "" : "; ") + d;
-    throw AbiMismatch(file.string(), "plugin '" + file.string() + "' was built with " + fields +
-                                         ": rebuild the plugin with the framework's compile flags "
-                                         "(find_package(ho2) and ho2_add_plugin apply them)");
-  }
-  lib->framework_version_ = str(manifest.framework_version);
-  lib->fingerprint_ = manifest.build;
-  for (std::uint32_t i = 0; i < manifest.num_plugins; ++i) {
-    const PluginDescriptor& d = manifest.plugins[i];
-    PluginInfo info;
-    info.kind = d.kind;
-    info.name = str(d.name);
-    info.version = str(d.version);
-    info.description = str(d.description);
-    info.file = file;
-    info.settings = make_schema(d.settings, d.num_settings);
-    const std::string symbol = factory_symbol(d.kind, info.name);
+  ManifestContents manifest =
+      read_manifest(lib->impl_->library.get_alias<const PluginManifest>(kManifestSymbol), file);
+  for (const PluginInfo& info : manifest.plugins) {
+    const std::string symbol = factory_symbol(info.kind, info.name);
     if (!lib->impl_->library.has(symbol))
-      throw NotAnHo2Plugin(file.string(), "'" + file.string() + "' declares " + kind_name(d.kind) + " '" + info.name +
+      throw NotAnHo2Plugin(file.string(), "'" + file.string() + "' declares " + kind_name(info.kind) + " '" + info.name +
                                               "' but exports no factory " + symbol);
-    lib->plugins_.push_back(std::move(info));
   }
+  lib->framework_version_ = std::move(manifest.framework_version);
+  lib->fingerprint_ = manifest.fingerprint;
+  lib->plugins_ = std::move(manifest.plugins);
   return lib;
 }
 

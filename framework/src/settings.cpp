@@ -1,14 +1,24 @@
 #include "ho2/settings.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace ho2 {
 namespace {
 
+// A TOML basic string: quotes, backslashes and the control characters TOML forbids
+// in one (all but tab) escaped, so any value reads back as itself.
 std::string quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
+    const auto byte = static_cast<unsigned char>(c);
+    if ((byte < 0x20 && c != '\t') || byte == 0x7F) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\u%04X", byte);
+      out += escaped;
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }

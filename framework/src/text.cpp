@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 
 namespace ho2 {
 
@@ -25,6 +26,10 @@ std::vector<std::string> closest_matches(const std::string& word, const std::vec
   const int limit = std::max(2, static_cast<int>(word.size()) / 3);
   std::vector<std::pair<int, std::string>> scored;
   for (const auto& c : candidates) {
+    // The lengths' difference bounds the distance from below: a word far longer than
+    // every candidate (a hostile key) costs no quadratic comparison.
+    const auto length_gap = static_cast<std::ptrdiff_t>(word.size()) - static_cast<std::ptrdiff_t>(c.size());
+    if (std::abs(length_gap) > limit) continue;
     const int d = edit_distance(word, c);
     if (d <= limit) scored.emplace_back(d, c);
   }

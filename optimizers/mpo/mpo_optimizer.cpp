@@ -594,6 +594,8 @@ void MpoOptimizer::read_state(std::istream& in) {
   if (std::memcmp(magic, kStateMagic, sizeof magic) != 0) throw SerializationError("mpo state: not an mpo optimizer state");
   if (read_pod<std::uint32_t>(in) != kStateVersion) throw SerializationError("mpo state: unsupported version");
   const auto steps = read_pod<std::int64_t>(in);
+  // 2^53: no run gets there, and step() can count on from it without overflowing.
+  if (steps < 0 || steps > std::int64_t(1) << 53) throw SerializationError("mpo state: implausible step count");
   std::array<std::uint64_t, 4> state{};
   for (auto& word : state) word = read_pod<std::uint64_t>(in);
   if (std::all_of(state.begin(), state.end(), [](std::uint64_t w) { return w == 0; }))

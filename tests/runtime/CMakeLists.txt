@@ -30,3 +30,12 @@ if(TARGET test_run_plot)
   target_compile_definitions(test_run_plot PRIVATE HO2_CLI="$<TARGET_FILE:ho2_cli>")
   add_dependencies(test_run_plot ho2_cli)
 endif()
+
+# Async with 2 and 4 actor threads: counting, replay, metrics, ratio; signals and resume.
+ho2_add_test(NAME test_many_actors SOURCES test_many_actors.cpp LABELS runtime TIMEOUT 900)
+if(TARGET test_many_actors)
+  add_dependencies(test_many_actors pointmass mujoco options forward mpo)
+endif()
+add_test(NAME test_many_actors_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/many_actors_stop.sh $<TARGET_FILE:ho2_cli>
+                                            ${PROJECT_SOURCE_DIR}/configs/pointmass.toml)
+set_tests_properties(test_many_actors_stop PROPERTIES LABELS runtime TIMEOUT 600)

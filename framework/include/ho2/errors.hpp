@@ -90,6 +90,23 @@ class CheckpointError : public Error {
   using Error::Error;
 };
 
+// A plugin misbehaved during a run: it threw, its values turned non-finite (an
+// optimizer's metrics or the policy it updates), or one call outlived
+// `runner.step_timeout_s`. The message names the plugin, where it ran (actor i, the
+// learner, the evaluator) and the step. The run ends without a further checkpoint,
+// so the newest one on disk is the last written before the fault. Exit code 1.
+class PluginFault : public Error {
+ public:
+  using Error::Error;
+};
+
+// A file could not be written (a full disk, a file-size limit, no permission). The
+// file it was to replace is left as it was. Exit code 1.
+class WriteError : public Error {
+ public:
+  using Error::Error;
+};
+
 // A feature whose machinery is not part of this build (the message says what it
 // requires). Exit code 1.
 class Unavailable : public Error {

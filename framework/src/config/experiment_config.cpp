@@ -6,8 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iterator>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "ho2/text.hpp"
 
@@ -183,13 +187,91 @@ class SettingConverter {
   Diagnostics& diag_;
 };
 
-// Parses a TOML value literal ("256", "[1, 2]", "\"x\""); a bare word that is not
-// TOML becomes a string, so `--set simulator.task=hopper` works unquoted.
-toml::table parse_literal(const std::string& text, bool bare_word_is_string) {
+// toml++ recurses once per level of a dotted key or table header, parsing it and
+// destroying it, without the bound it keeps for nested arrays and inline tables
+// (TOML_MAX_NESTED_VALUES = 256): some 20,000 levels overflow the stack. An
+// experiment file's key paths have one part, so more than 17 parts are refused
+// before parsing; with the nesting bound that keeps any tree under 5,000 levels.
+constexpr std::size_t kMaxKeyDots = 16;
+
+// The index of the last character of the string that opens at `open` (a basic or
+// literal string, single- or multi-line). A single-line string ends at the latest
+// at its line's end, as it does for toml++ (an error there).
+std::size_t string_end(std::string_view text, std::size_t open) {
+  const char quote = text[open];
+  const bool multi_line = text.substr(open, 3) == std::string(3, quote);
+  const std::string_view closer = text.substr(open, multi_line ? 3 : 1);
+  for (std::size_t i = open + closer.size(); i < text.size(); ++i) {
+    if (quote == '"' && text[i] == '\\') ++i;  // an escape: the next character is content
+    else if (text.substr(i, closer.size()) == closer) return i + closer.size() - 1;
+    else if (!multi_line && text[i] == '\n') return i - 1;
+  }
+  return text.size() - 1;
+}
+
+// The most '.' between two characters that end a key or a value ([ ] { } , = or a
+// line's end), outside strings and comments: the longest key path less one (a
+// float or a time has one '.').
+std::size_t longest_dotted_run(std::string_view text) {
+  std::size_t longest = 0, dots = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"' || c == '\'') {
+      i = string_end(text, i);
+    } else if (c == '#') {
+      i = std::min(text.find('\n', i), text.size()) - 1;  // the line's end resets the count next
+    } else if (c == '.') {
+      longest = std::max(longest, ++dots);
+    } else if (std::string_view("[]{},=\n").find(c) != std::string_view::npos) {
+      dots = 0;
+    }
+  }
+  return longest;
+}
+
+toml::table parse_toml(std::string_view text, std::string_view source = {}) {
+  if (longest_dotted_run(text) > kMaxKeyDots) {
+    const std::string what =
+        "a key path of more than " + std::to_string(kMaxKeyDots + 1) + " parts: no experiment file nests this deep";
+    throw toml::parse_error(what.c_str(), toml::source_position{1, 1});
+  }
+  return toml::parse(text, source);
+}
+
+// Parses a TOML value literal ("256", "[1, 2]", "\"x\"").
+toml::table parse_literal(const std::string& text) { return parse_toml("v = " + text); }
+
+// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing past U+10FFFF).
+bool is_utf8(std::string_view s) {
+  static constexpr std::uint32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};  // by sequence length
+  for (std::size_t i = 0; i < s.size();) {
+    const auto lead = static_cast<unsigned char>(s[i]);
+    const std::size_t length = lead < 0x80            ? 1
+                               : (lead >> 5) == 0x6   ? 2
+                               : (lead >> 4) == 0xE   ? 3
+                               : (lead >> 3) == 0x1E  ? 4
+                                                      : 0;  // a continuation byte or 0xF8..0xFF
+    if (length == 0 || length > s.size() - i) return false;
+    std::uint32_t code = length == 1 ? lead : lead & (0x7Fu >> length);
+    for (std::size_t k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(s[i + k]);
+      if ((next >> 6) != 0x2) return false;
+      code = (code << 6) | (next & 0x3Fu);
+    }
+    if (code < kSmallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+    i += length;
+  }
+  return true;
+}
+
+// An override's value: a TOML value literal, or else the text as a string, so
+// `--set simulator.task=hopper` works unquoted; nullopt when it is neither (a TOML
+// string holds UTF-8 only, and the run's config.toml must read back).
+std::optional<toml::table> parse_override_value(const std::string& text) {
   try {
-    return toml::parse("v = " + text);
+    return parse_literal(text);
   } catch (const toml::parse_error&) {
-    if (!bare_word_is_string) throw;
+    if (!is_utf8(text)) return std::nullopt;
     toml::table t;
     t.insert("v", text);
     return t;
@@ -238,7 +320,7 @@ Settings resolve_table(const toml::table* table, const SettingSchema& schema, co
     } else {
       // A default that does not satisfy its own schema is a bug of the plugin; say so.
       try {
-        const toml::table t = parse_literal(s.default_toml, false);
+        const toml::table t = parse_literal(s.default_toml);
         Diagnostics local("default of " + key);
         if (SettingConverter(s, key, local).convert(*t.get("v"), value)) settings.set(s.name, std::move(value));
         else diag.add_unplaced(key, "the plugin's default '" + s.default_toml + "' does not fit its own schema");
@@ -261,14 +343,18 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
     }
     const std::string section = o.substr(0, dot), key = o.substr(dot + 1, eq - dot - 1), text = o.substr(eq + 1);
     diag.mark_override(section + "." + key, o);
-    toml::table value = parse_literal(text, true);
+    std::optional<toml::table> value = parse_override_value(text);
+    if (!value) {
+      diag.add_unplaced(section + "." + key, "the value is neither TOML nor UTF-8 text");
+      continue;
+    }
     if (!root.contains(section)) root.insert(section, toml::table{});
     toml::table* t = root.get(section)->as_table();
     if (t == nullptr) {
       diag.add(root.get(section), section, "is not a table");
       continue;
     }
-    t->insert_or_assign(key, std::move(*value.get("v")));
+    t->insert_or_assign(key, std::move(*value->get("v")));
   }
 }
 
@@ -284,9 +370,9 @@ void write_section(std::ostringstream& out, const std::string& section, const st
 
 namespace {
 
-toml::table parse_or_raise(const fs::path& file, const std::string* text) {
+toml::table parse_or_raise(const fs::path& file, const std::string& text) {
   try {
-    return text ? toml::parse(*text, file.string()) : toml::parse_file(file.string());
+    return parse_toml(text, file.string());
   } catch (const toml::parse_error& e) {
     ConfigDiagnostic d;
     d.file = file.string();
@@ -303,12 +389,15 @@ ExperimentConfig load_parsed(toml::table root, const fs::path& file, const std::
 
 ExperimentConfig load_experiment(const fs::path& file, const std::vector<std::string>& overrides) {
   if (!fs::exists(file)) throw ConfigError({{file.string(), 0, 0, "", "experiment file does not exist"}});
-  return load_parsed(parse_or_raise(file, nullptr), file, overrides);
+  std::ifstream in(file, std::ios::binary);
+  if (!in || fs::is_directory(file)) throw ConfigError({{file.string(), 0, 0, "", "experiment file cannot be read"}});
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return load_parsed(parse_or_raise(file, text), file, overrides);
 }
 
 ExperimentConfig load_experiment_text(const std::string& text, const fs::path& source,
                                       const std::vector<std::string>& overrides) {
-  return load_parsed(parse_or_raise(source, &text), source, overrides);
+  return load_parsed(parse_or_raise(source, text), source, overrides);
 }
 
 namespace {
@@ -408,12 +497,23 @@ Settings resolve_settings(const SettingSchema& schema, const std::string& sectio
     }
     const std::string key = a.substr(0, eq);
     diag.mark_override(section + "." + key, a);
-    toml::table value = parse_literal(a.substr(eq + 1), true);
-    table.insert_or_assign(key, std::move(*value.get("v")));
+    std::optional<toml::table> value = parse_override_value(a.substr(eq + 1));
+    if (!value) {
+      diag.add_unplaced(section + "." + key, "the value is neither TOML nor UTF-8 text");
+      continue;
+    }
+    table.insert_or_assign(key, std::move(*value->get("v")));
   }
   Settings settings = resolve_table(&table, schema, section, {}, diag);
   diag.raise_if_any();
   return settings;
+}
+
+ConfigDiagnostic ExperimentConfig::diagnostic(const std::string& key, std::string message) const {
+  const auto at = places.find(key);
+  ConfigDiagnostic d = at != places.end() ? at->second : ConfigDiagnostic{file.string(), 0, 0, key, ""};
+  d.message = std::move(message);
+  return d;
 }
 
 std::string ExperimentConfig::resolved_toml() const {

@@ -37,6 +37,8 @@ constexpr SettingSpec kRunner[] = {
     {"learner_threads", SettingType::Int, "2", 1, 256, "threads for the learner's matrix products", nullptr},
     {"log_every", SettingType::Int, "1000", 1, 1e12, "environment steps between metrics rows", nullptr},
     {"time_limit_s", SettingType::Float, "0", 0, kInf, "stop after this many seconds of wall time (0: no limit)", nullptr},
+    {"step_timeout_s", SettingType::Float, "600", 0, 1e6,
+     "seconds an actor, learner or evaluation step may take before the run ends as hung (0: no watchdog)", nullptr},
     {"tasks", SettingType::StringList, "[]", 0, 0,
      "the simulator's tasks this run trains and evaluates on, by name (empty: all); the rest are hidden", "@tasks"},
 };

@@ -64,11 +64,4 @@ void check_simulator_references(const ExperimentConfig& config, const EnvSpec& e
   if (!problems.empty()) throw ConfigError(std::move(problems));
 }
 
-ConfigDiagnostic ExperimentConfig::diagnostic(const std::string& key, std::string message) const {
-  const auto at = places.find(key);
-  ConfigDiagnostic d = at != places.end() ? at->second : ConfigDiagnostic{file.string(), 0, 0, key, ""};
-  d.message = std::move(message);
-  return d;
-}
-
 }  // namespace ho2

@@ -1,13 +1,16 @@
 #include "ho2/runtime/actor.hpp"
 
+#include "faults.hpp"
 #include "ho2/runtime/experiment.hpp"
+#include "ho2/sim/action.hpp"
 
 namespace ho2 {
 
 Actor::Actor(const Experiment& experiment, int index, ReplayBuffer& replay)
     : index_(index), num_tasks_(experiment.env().num_tasks()),
-      task_schedule_(experiment.config().runner.get_string("task_schedule")), replay_(replay),
-      sim_(experiment.make_simulator()), policy_(experiment), rng_(Rng(experiment.seed()).split(1000 + index)) {
+      task_schedule_(experiment.config().runner.get_string("task_schedule")),
+      simulator_plugin_(experiment.config().simulator.plugin), replay_(replay), sim_(experiment.make_simulator()),
+      policy_(experiment), rng_(Rng(experiment.seed()).split(1000 + index)) {
   const EnvSpec& env = experiment.env();
   episode_.observation_size = env.observation_size;
   episode_.action_size = env.action_size;
@@ -24,26 +27,44 @@ void Actor::begin_episode() {
   const std::uint64_t seed = rng_.next();
   ++episode_count_;
   episode_.clear(task);
-  sim_->reset(seed, task, observation_);
-  episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
+  try {
+    sim_->reset(seed, task, observation_);
+  } catch (const std::exception& e) {
+    throw plugin_threw("", "simulator", simulator_plugin_, "reset", e);
+  }
   option_state_ = OptionState{};
   previous_option_ = -1;
   episode_return_ = 0;
   episode_success_ = false;
   in_episode_ = true;
+  if (!all_finite(observation_)) {
+    end_episode_as_blowup();
+    return;
+  }
+  episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
 }
 
 void Actor::step() {
   if (!in_episode_) begin_episode();
+  if (!in_episode_) return;  // the first observation was not finite
   const ActingPolicy::Choice choice = policy_.act(observation_, episode_.task, option_state_, rng_, false, action_);
   const int option = choice.option;
-  const StepResult r = sim_->step(action_, observation_, rewards_);
+  StepResult r;
+  try {
+    r = sim_->step(action_, observation_, rewards_);
+  } catch (const std::exception& e) {
+    throw plugin_threw("", "simulator", simulator_plugin_, "step", e);
+  }
+  ++stats_.steps;
+  if (!all_finite(observation_) || !all_finite(rewards_)) {
+    end_episode_as_blowup();
+    return;
+  }
   episode_.actions.insert(episode_.actions.end(), action_.begin(), action_.end());
   episode_.rewards.insert(episode_.rewards.end(), rewards_.begin(), rewards_.end());
   episode_.options.push_back(option);
   episode_.log_probs.push_back(choice.log_prob);
   episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
-  ++stats_.steps;
   if (previous_option_ >= 0 && option != previous_option_) ++stats_.option_changes;
   previous_option_ = option;
   episode_return_ += rewards_[static_cast<std::size_t>(episode_.task)];
@@ -61,6 +82,16 @@ void Actor::end_episode() {
   stats_.return_sum += episode_return_;
   stats_.success_sum += episode_success_ ? 1.0 : 0.0;
   in_episode_ = false;
+}
+
+// The simulator broke its contract (observations and rewards always finite) without
+// reporting a blow-up itself. The episode ends as one: the steps before the
+// non-finite one go to the replay, truncated (bootstrapped, as a reported blow-up
+// is); the non-finite values never do, and the policy never sees them.
+void Actor::end_episode_as_blowup() {
+  ++stats_.blowups;
+  episode_.terminated = false;
+  end_episode();
 }
 
 ActorStats Actor::take_stats() {

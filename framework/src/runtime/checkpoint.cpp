@@ -37,6 +37,10 @@ class Writer {
   std::string out_;
 };
 
+// Counters no run reaches (2^53: exact in a double, far from overflowing when the
+// runtime adds to them); a corrupt checkpoint that passes its checksum fails here.
+constexpr std::int64_t kMaxCounter = std::int64_t(1) << 53;
+
 class Reader {
  public:
   Reader(std::string_view data, const std::string& file) : data_(data), file_(file) {}
@@ -55,6 +59,28 @@ class Reader {
     pos_ += n;
     return s;
   }
+  // A count of records of at least `record_bytes` each, checked against the bytes
+  // left before anything is allocated for them.
+  std::size_t count(std::size_t record_bytes, const char* what) {
+    const auto n = pod<std::uint64_t>();
+    if (n > (data_.size() - pos_) / record_bytes)
+      throw CheckpointError(file_ + ": checkpoint is corrupt (" + std::to_string(n) + " " + what +
+                            " do not fit in the bytes left)");
+    return static_cast<std::size_t>(n);
+  }
+  // A non-negative counter below kMaxCounter.
+  std::int64_t counter(const char* what) {
+    const auto v = pod<std::int64_t>();
+    if (v < 0 || v > kMaxCounter)
+      throw CheckpointError(file_ + ": checkpoint is corrupt (" + what + " = " + std::to_string(v) + ")");
+    return v;
+  }
+  std::array<std::uint64_t, 4> rng_state(const char* what) {
+    const auto state = pod<std::array<std::uint64_t, 4>>();
+    if (state == std::array<std::uint64_t, 4>{})
+      throw CheckpointError(file_ + ": checkpoint is corrupt (all-zero random state of the " + what + ")");
+    return state;
+  }
   bool done() const { return pos_ == data_.size(); }
 
  private:
@@ -66,9 +92,26 @@ class Reader {
   std::size_t pos_ = 0;
 };
 
+std::vector<EvalResult> read_evaluations(Reader& r, const std::string& name) {
+  std::vector<EvalResult> evaluations(r.count(2 * sizeof(std::uint64_t), "evaluations"));
+  for (EvalResult& e : evaluations) {
+    e.env_steps = r.counter("evaluation env_steps");
+    const std::size_t tasks = r.count(2 * sizeof(double), "evaluation tasks");
+    if (&e != &evaluations.front() && tasks != evaluations.front().return_mean.size())
+      throw CheckpointError(name + ": checkpoint is corrupt (evaluations of different numbers of tasks)");
+    e.return_mean.resize(tasks);
+    e.success_rate.resize(tasks);
+    for (std::size_t k = 0; k < tasks; ++k) {
+      e.return_mean[k] = r.pod<double>();
+      e.success_rate[k] = r.pod<double>();
+    }
+  }
+  return evaluations;
+}
+
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& file, const CheckpointState& s) {
+std::string serialize_checkpoint(const CheckpointState& s) {
   Writer w;
   w.bytes(s.config_toml);
   for (std::int64_t v : {s.env_steps, s.learner_steps, s.episodes, s.learn_start, s.blowups}) w.pod(v);
@@ -102,14 +145,22 @@ void write_checkpoint(const std::filesystem::path& file, const CheckpointState& 
   }
   w.pod(s.metric_count);
   w.pod(static_cast<std::uint8_t>(s.pending_eval));
+  return seal_checkpoint_payload(w.str());
+}
+
+std::string seal_checkpoint_payload(std::string_view payload) {
   Writer file_data;
   file_data.str().append(kMagic, sizeof kMagic);
   file_data.pod(kCheckpointVersion);
-  file_data.pod(static_cast<std::uint64_t>(w.str().size()));
-  file_data.str() += w.str();
-  file_data.pod(fnv1a(w.str()));
+  file_data.pod(static_cast<std::uint64_t>(payload.size()));
+  file_data.str() += payload;
+  file_data.pod(fnv1a(payload));
+  return std::move(file_data.str());
+}
+
+void write_checkpoint(const std::filesystem::path& file, const CheckpointState& state) {
   std::filesystem::create_directories(file.parent_path());
-  write_file_atomically(file, file_data.str());
+  write_file_atomically(file, serialize_checkpoint(state));
 }
 
 CheckpointState read_checkpoint(const std::filesystem::path& path) {
@@ -117,6 +168,10 @@ CheckpointState read_checkpoint(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError(name + ": cannot open checkpoint");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_checkpoint(data, name);
+}
+
+CheckpointState parse_checkpoint(std::string_view data, const std::string& name) {
   Reader header(data, name);
   char magic[sizeof kMagic];
   for (char& c : magic) {
@@ -130,9 +185,10 @@ CheckpointState read_checkpoint(const std::filesystem::path& path) {
                           std::to_string(kCheckpointVersion));
   const auto size = header.pod<std::uint64_t>();
   const std::size_t offset = sizeof kMagic + sizeof(std::uint32_t) + sizeof(std::uint64_t);
-  if (data.size() != offset + size + sizeof(std::uint64_t))
-    throw CheckpointError(name + ": checkpoint is truncated (" + std::to_string(data.size()) + " bytes, expected " +
-                          std::to_string(offset + size + sizeof(std::uint64_t)) + ")");
+  // Compared without adding to `size`, which a corrupt header can make overflow.
+  if (data.size() < offset + sizeof(std::uint64_t) || size != data.size() - offset - sizeof(std::uint64_t))
+    throw CheckpointError(name + ": checkpoint is truncated (" + std::to_string(data.size()) + " bytes, the header says " +
+                          std::to_string(size) + " bytes of payload)");
   const std::string_view payload(data.data() + offset, size);
   std::uint64_t stored;
   std::memcpy(&stored, data.data() + offset + size, sizeof stored);
@@ -141,48 +197,51 @@ CheckpointState read_checkpoint(const std::filesystem::path& path) {
   Reader r(payload, name);
   CheckpointState s;
   s.config_toml = r.bytes();
-  s.env_steps = r.pod<std::int64_t>();
-  s.learner_steps = r.pod<std::int64_t>();
-  s.episodes = r.pod<std::int64_t>();
+  s.env_steps = r.counter("env_steps");
+  s.learner_steps = r.counter("learner_steps");
+  s.episodes = r.counter("episodes");
   s.learn_start = r.pod<std::int64_t>();
-  s.blowups = r.pod<std::int64_t>();
+  if (s.learn_start < -1 || s.learn_start > kMaxCounter)
+    throw CheckpointError(name + ": checkpoint is corrupt (learn_start = " + std::to_string(s.learn_start) + ")");
+  s.blowups = r.counter("blowups");
   s.wall_s = r.pod<double>();
-  s.learner_rng = r.pod<std::array<std::uint64_t, 4>>();
-  const auto actors = r.pod<std::uint64_t>();
-  for (std::uint64_t i = 0; i < actors; ++i) {
-    s.actor_rngs.push_back(r.pod<std::array<std::uint64_t, 4>>());
-    s.actor_episodes.push_back(r.pod<std::int64_t>());
+  if (!(s.wall_s >= 0 && s.wall_s <= static_cast<double>(kMaxCounter)))
+    throw CheckpointError(name + ": checkpoint is corrupt (wall time " + std::to_string(s.wall_s) + " s)");
+  s.learner_rng = r.rng_state("learner");
+  const std::size_t actors = r.count(sizeof(std::array<std::uint64_t, 4>) + sizeof(std::int64_t), "actors");
+  for (std::size_t i = 0; i < actors; ++i) {
+    s.actor_rngs.push_back(r.rng_state("actor"));
+    s.actor_episodes.push_back(r.counter("actor episodes"));
   }
   s.policy = r.bytes();
   s.target_policy = r.bytes();
   s.optimizer = r.bytes();
   s.replay = r.bytes();
-  const auto evals = r.pod<std::uint64_t>();
-  for (std::uint64_t i = 0; i < evals; ++i) {
-    EvalResult e;
-    e.env_steps = r.pod<std::int64_t>();
-    const auto tasks = r.pod<std::uint64_t>();
-    for (std::uint64_t k = 0; k < tasks; ++k) {
-      e.return_mean.push_back(r.pod<double>());
-      e.success_rate.push_back(r.pod<double>());
-    }
-    s.evaluations.push_back(std::move(e));
-  }
-  s.row_stats.steps = r.pod<std::int64_t>();
-  s.row_stats.episodes = r.pod<std::int64_t>();
-  s.row_stats.option_changes = r.pod<std::int64_t>();
-  s.row_stats.blowups = r.pod<std::int64_t>();
+  s.evaluations = read_evaluations(r, name);
+  s.row_stats.steps = r.counter("row steps");
+  s.row_stats.episodes = r.counter("row episodes");
+  s.row_stats.option_changes = r.counter("row option changes");
+  s.row_stats.blowups = r.counter("row blowups");
   s.row_stats.return_sum = r.pod<double>();
   s.row_stats.success_sum = r.pod<double>();
-  const auto sums = r.pod<std::uint64_t>();
-  for (std::uint64_t i = 0; i < sums; ++i) {
+  const std::size_t sums = r.count(sizeof(std::uint64_t) + sizeof(double), "metric sums");
+  for (std::size_t i = 0; i < sums; ++i) {
     std::string k = r.bytes();
     s.metric_sums.emplace_back(std::move(k), r.pod<double>());
   }
-  s.metric_count = r.pod<std::int64_t>();
+  s.metric_count = r.counter("metric count");
   s.pending_eval = r.pod<std::uint8_t>() != 0;
+  if (s.pending_eval && s.evaluations.empty())
+    throw CheckpointError(name + ": checkpoint is corrupt (an evaluation to log, but none stored)");
   if (!r.done()) throw CheckpointError(name + ": checkpoint has trailing data");
   return s;
+}
+
+void check_checkpoint_fits(const CheckpointState& state, const EnvSpec& env) {
+  for (const EvalResult& e : state.evaluations)
+    if (e.return_mean.size() != static_cast<std::size_t>(env.num_tasks()))
+      throw CheckpointError("the checkpoint's evaluations have " + std::to_string(e.return_mean.size()) +
+                            " tasks, the experiment " + std::to_string(env.num_tasks()));
 }
 
 std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std::int64_t env_steps) {

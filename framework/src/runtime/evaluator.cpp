@@ -1,8 +1,11 @@
 #include "ho2/runtime/evaluator.hpp"
 
 #include <numeric>
+#include <string>
 
+#include "faults.hpp"
 #include "ho2/runtime/experiment.hpp"
+#include "ho2/sim/action.hpp"
 
 namespace ho2 {
 
@@ -26,6 +29,7 @@ EvalResult Evaluator::run(std::int64_t env_steps, const EvalObserver& observer) 
   const EnvSpec& env = experiment_.env();
   std::vector<float> obs(static_cast<std::size_t>(env.observation_size)), action(static_cast<std::size_t>(env.action_size)),
       rewards(static_cast<std::size_t>(env.num_tasks()));
+  const std::string& simulator = experiment_.config().simulator.plugin;
   EvalResult result;
   result.env_steps = env_steps;
   // The same evaluation episodes every time: seeds depend on the experiment only.
@@ -34,14 +38,31 @@ EvalResult Evaluator::run(std::int64_t env_steps, const EvalObserver& observer) 
     double returns = 0, successes = 0;
     for (int e = 0; e < episodes_; ++e) {
       Rng rng(seeds.next());
-      sim_->reset(rng.next(), task, obs);
+      const auto where = [&](int t) {
+        return "the evaluation at env step " + std::to_string(env_steps) + " (task '" +
+               env.task_names[static_cast<std::size_t>(task)] + "', episode " + std::to_string(e) + ", step " +
+               std::to_string(t) + ")";
+      };
+      try {
+        sim_->reset(rng.next(), task, obs);
+      } catch (const std::exception& error) {
+        throw plugin_threw(where(0), "simulator", simulator, "reset", error);
+      }
       OptionState state;
       bool success = false;
       double ret = 0;
-      for (int t = 0; t < env.max_episode_steps; ++t) {
+      // A non-finite observation or reward (a blow-up the simulator did not report)
+      // ends the episode; its return is that of the steps before.
+      for (int t = 0; t < env.max_episode_steps && all_finite(obs); ++t) {
         const int option = policy_.act(obs, task, state, rng, use_mean_, action).option;
         if (observer) observer({task, e, t, option, obs, action});
-        const StepResult r = sim_->step(action, obs, rewards);
+        StepResult r;
+        try {
+          r = sim_->step(action, obs, rewards);
+        } catch (const std::exception& error) {
+          throw plugin_threw(where(t), "simulator", simulator, "step", error);
+        }
+        if (!all_finite(obs) || !all_finite(rewards)) break;
         ret += rewards[static_cast<std::size_t>(task)];
         success = success || r.success;
         if (r.terminated || r.truncated) break;

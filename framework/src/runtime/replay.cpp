@@ -5,6 +5,7 @@
 #include <istream>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 
 #include "ho2/ad/serialization.hpp"
 
@@ -19,6 +20,19 @@ void Episode::clear(int first_task) {
   terminated = false;
   task = first_task;
 }
+
+namespace {
+
+// The monotonic index of storage slot s: the newest write that landed there.
+std::int64_t monotonic_index(std::int64_t slot, std::int64_t head, std::int64_t capacity) {
+  const std::int64_t behind = ((head - 1 - slot) % capacity + capacity) % capacity;  // head - 1: newest slot
+  return head - 1 - behind;
+}
+
+// More slots than any run writes (2^53), so adding an episode to head cannot overflow.
+constexpr std::int64_t kMaxHead = std::int64_t(1) << 53;
+
+}  // namespace
 
 ReplayBuffer::ReplayBuffer(const EnvSpec& env, std::int64_t capacity_slots)
     : obs_size_(env.observation_size), act_size_(env.action_size), num_tasks_(env.num_tasks()),
@@ -79,11 +93,6 @@ void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) 
   std::lock_guard lock(mutex_);
   if (action_slots_ == 0) throw std::logic_error("replay is empty");
   const std::int64_t written = std::min(head_, capacity_);
-  // The monotonic index of storage slot s: the newest write that landed there.
-  auto monotonic = [&](std::int64_t s) {
-    const std::int64_t behind = ((head_ - 1 - s) % capacity_ + capacity_) % capacity_;  // head_ - 1: newest slot
-    return head_ - 1 - behind;
-  };
   b.steps = steps;
   b.batch = batch_size;
   const int rows = steps * batch_size;
@@ -100,7 +109,7 @@ void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) 
     do {  // rejection: closing slots are about one in an episode's length
       start = static_cast<std::int64_t>(rng.uniform() * static_cast<double>(written));
     } while (!(flags_[static_cast<std::size_t>(start)] & kAction));
-    const std::int64_t first = monotonic(start);
+    const std::int64_t first = monotonic_index(start, head_, capacity_);
     const std::int64_t end = episode_end_[static_cast<std::size_t>(start)];
     b.tasks[static_cast<std::size_t>(j)] = task_[static_cast<std::size_t>(start)];
     for (int t = 0; t <= steps; ++t) {
@@ -165,7 +174,7 @@ void ReplayBuffer::save(std::ostream& out) const {
   if (!out) throw SerializationError("writing the replay failed");
 }
 
-void ReplayBuffer::load(std::istream& in) {
+void ReplayBuffer::load(std::istream& in, int num_options) {
   char magic[sizeof kReplayMagic];
   if (!in.read(magic, sizeof magic) || std::memcmp(magic, kReplayMagic, sizeof magic) != 0)
     throw SerializationError("not a replay archive");
@@ -189,6 +198,7 @@ void ReplayBuffer::load(std::istream& in) {
   read_vector(in, flags);
   read_vector(in, episode_end);
   read_vector(in, task);
+  check_loaded(head, slots, flags, episode_end, task, option, num_options);
   std::lock_guard lock(mutex_);
   obs_.swap(obs);
   act_.swap(act);
@@ -200,6 +210,40 @@ void ReplayBuffer::load(std::istream& in) {
   task_.swap(task);
   head_ = head;
   action_slots_ = slots;
+}
+
+void ReplayBuffer::check_loaded(std::int64_t head, std::int64_t action_slots, const std::vector<std::uint8_t>& flags,
+                                const std::vector<std::int64_t>& episode_end, const std::vector<std::int32_t>& task,
+                                const std::vector<std::int16_t>& option, int num_options) const {
+  const auto corrupt = [](const std::string& what) { throw SerializationError("replay archive is corrupt: " + what); };
+  const auto bad_slot = [&](std::int64_t s, const std::string& what) { corrupt("slot " + std::to_string(s) + " " + what); };
+  if (head < 0 || head > kMaxHead) corrupt("next slot " + std::to_string(head));
+  const std::int64_t written = std::min(head, capacity_);
+  std::int64_t actions = 0;
+  for (std::int64_t s = 0; s < capacity_; ++s) {
+    const auto i = static_cast<std::size_t>(s);
+    const std::uint8_t f = flags[i];
+    if (s >= written) {
+      if (f != 0) bad_slot(s, "is marked although nothing was written there");
+      continue;
+    }
+    if ((f & ~(kAction | kTerminal | kValid)) != 0 || !(f & kValid) || ((f & kTerminal) && !(f & kAction)))
+      bad_slot(s, "has the flags " + std::to_string(f));
+    if (task[i] < 0 || task[i] >= num_tasks_) bad_slot(s, "has the task " + std::to_string(task[i]));
+    const std::int64_t at = monotonic_index(s, head, capacity_), end = episode_end[i];
+    if (!(f & kAction)) {
+      if (end != at) bad_slot(s, "closes an episode that ends at " + std::to_string(end));
+      continue;
+    }
+    ++actions;
+    if (option[i] < 0 || option[i] >= num_options) bad_slot(s, "has the option " + std::to_string(option[i]));
+    // The episode's closing slot comes after this one and was written.
+    if (end <= at || end >= head) bad_slot(s, "belongs to an episode ending at " + std::to_string(end));
+    const auto closing = static_cast<std::size_t>(wrap(end));
+    if ((flags[closing] & kAction) || episode_end[closing] != end) bad_slot(s, "has no closing slot");
+  }
+  if (actions != action_slots)
+    corrupt(std::to_string(action_slots) + " transitions declared, " + std::to_string(actions) + " stored");
 }
 
 }  // namespace ho2

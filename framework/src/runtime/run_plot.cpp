@@ -309,7 +309,9 @@ Ticks axis_ticks(Range range) {
 void draw_panel(std::ostream& svg, double ox, double oy, const PlotPanel& panel, const std::string& x_label, Band band) {
   std::vector<std::vector<PointStats>> stats;
   for (const auto& curves : panel.curves) stats.push_back(aggregate(curves));
-  const auto [xr, yr] = panel_ranges(stats, band);
+  // Not a structured binding: Clang before 16 cannot capture one in the lambdas below.
+  const std::pair<Range, Range> ranges = panel_ranges(stats, band);
+  const Range &xr = ranges.first, &yr = ranges.second;
   const double left = ox + kAreaLeft, top = oy + kAreaTop;
   const double w = kPanelWidth - kAreaLeft - kAreaRight, h = kPanelHeight - kAreaTop - kAreaBottom;
   auto X = [&](double x) { return left + w * (x - xr.lo) / (xr.hi - xr.lo); };

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -11,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "faults.hpp"
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/ad/serialization.hpp"
 #include "ho2/errors.hpp"
@@ -23,6 +27,8 @@
 #include "ho2/runtime/replay.hpp"
 #include "ho2/runtime/transfer.hpp"
 #include "ho2/threads.hpp"
+#include "run_threads.hpp"
+#include "watchdog.hpp"
 
 namespace ho2 {
 namespace {
@@ -70,7 +76,7 @@ class Run {
     const int actors = static_cast<int>(runner_.get_int("actors"));
     for (int i = 0; i < actors; ++i) {
       actors_.push_back(std::make_unique<Actor>(experiment_, i, replay_));
-      actor_mutexes_.push_back(std::make_unique<std::mutex>());
+      actor_locks_.push_back(std::make_unique<ActorLock>());
     }
     if (resume) restore(*resume);
     publish();
@@ -79,6 +85,8 @@ class Run {
     write_file_atomically(dir_ / "config.toml", config.resolved_toml());
     metrics_ = std::make_unique<MetricsLog>(dir_ / "metrics.csv", csv_columns, resume.has_value(),
                                             static_cast<double>(env_steps_));
+    watchdog_ = std::make_unique<Watchdog>(runner_.get_float("step_timeout_s"), watched_places(),
+                                           [this](const std::string& report) { end_hung_run(report); });
   }
 
   TrainSummary run() {
@@ -90,14 +98,19 @@ class Run {
     last_row_time_ = wall_offset_;
     last_row_env_ = env_steps_;
     last_row_learner_ = learner_steps_;
-    if (runner_.get_string("mode") == "sync") run_sync(budget);
-    else run_async(budget);
     TrainSummary summary;
-    summary.interrupted = g_stop.load() || time_up();
-    if (evaluations_.empty() || evaluations_.back().env_steps != env_steps_) evaluate();
-    if (pending_eval_ || last_row_env_ != env_steps_) log_row();
-    progress_.finish();
-    summary.last_checkpoint = checkpoint();
+    try {
+      if (runner_.get_string("mode") == "sync") run_sync(budget);
+      else run_async(budget);
+      summary.interrupted = g_stop.load() || time_up();
+      if (evaluations_.empty() || evaluations_.back().env_steps != env_steps_) evaluate();
+      if (pending_eval_ || last_row_env_ != env_steps_) log_row();
+      progress_.finish();
+      summary.last_checkpoint = checkpoint();
+    } catch (...) {
+      progress_.finish();
+      rethrow_with("", "; " + checkpoint_note());
+    }
     summary.env_steps = env_steps_;
     summary.learner_steps = learner_steps_;
     summary.wall_s = wall();
@@ -113,6 +126,38 @@ class Run {
     return limit > 0 && wall() >= limit;
   }
   bool should_stop() const { return g_stop.load() || time_up(); }
+
+  // ---- faults (docs/reliability.md) ----
+  // The watchdog's places: each actor, the learner, the evaluation.
+  std::vector<WatchedPlace> watched_places() const {
+    const ExperimentConfig& c = experiment_.config();
+    const std::string acting = "simulator plugin '" + c.simulator.plugin + "', policy plugin '" + c.policy.plugin +
+                               "', inference plugin '" + c.inference.plugin + "'";
+    std::vector<WatchedPlace> places;
+    for (std::size_t i = 0; i < actors_.size(); ++i)
+      places.push_back({"actor " + std::to_string(i), "env step", "its step (" + acting + ")"});
+    places.push_back({"the learner", "learner step", "the step of optimizer plugin '" + c.optimizer.plugin + "'"});
+    places.push_back({"the evaluation", "env step", "a step (" + acting + ")"});
+    return places;
+  }
+  std::size_t learner_place() const { return actors_.size(); }
+  std::size_t evaluation_place() const { return actors_.size() + 1; }
+  static std::string learner_at(std::int64_t step) { return "the learner at learner step " + std::to_string(step); }
+  // What a failed run leaves: checkpoints are only ever written whole, and none after a fault.
+  std::string checkpoint_note() const {
+    const auto newest = latest_checkpoint(dir_);
+    return newest ? "the run has ended; its newest checkpoint is " + newest->string()
+                  : "the run has ended without a checkpoint";
+  }
+  // The watchdog's report of a call that has not returned. Such a call can be neither
+  // stopped nor its thread joined, so the process ends here with status 1 (the `ho2`
+  // program's run-time failure); metrics.csv is flushed at every row and checkpoints
+  // are written atomically, so what is on disk is whole.
+  [[noreturn]] void end_hung_run(const std::string& report) const {
+    std::fflush(stdout);
+    std::cerr << "\nerror: " << report << "; " << checkpoint_note() << std::endl;
+    std::_Exit(1);
+  }
 
   std::vector<std::string> columns() const {
     std::vector<std::string> c = {"env_steps",         "learner_steps",      "wall_s",           "env_steps_per_s",
@@ -158,10 +203,22 @@ class Run {
     if (ratio <= 0 || done == 0) return step;
     return std::max<std::int64_t>(0, step - static_cast<std::int64_t>(std::ceil(static_cast<double>(done) / ratio)));
   }
+  // One optimizer step. A step that throws, or leaves a metric or a parameter
+  // non-finite, ends the run before anything (actors, checkpoints) sees its result.
   void learner_step() {
     replay_.sample(static_cast<int>(runner_.get_int("segment_length")), static_cast<int>(runner_.get_int("batch_size")),
                    learner_rng_, batch_);
-    const Metrics m = optimizer_->step(batch_);
+    const std::int64_t step = learner_steps_ + 1;
+    const std::string& optimizer = experiment_.config().optimizer.plugin;
+    Metrics m;
+    try {
+      const Watchdog::Call call(*watchdog_, learner_place(), step);
+      m = optimizer_->step(batch_);
+    } catch (const std::exception& e) {
+      throw plugin_threw(learner_at(step), "optimizer", optimizer, "step", e);
+    }
+    if (const std::string why = non_finite_step(m, policy_->parameters(), target_policy_->parameters()); !why.empty())
+      throw PluginFault(learner_at(step) + ": optimizer plugin '" + optimizer + "' " + why);
     std::lock_guard lock(stats_mutex_);
     for (const auto& [k, v] : m) {
       metric_sums_[k] += v;
@@ -175,6 +232,15 @@ class Run {
   }
 
   // ---- actors ----
+  // Actor i's step, the run's env step `step` (counted from 1).
+  void step_actor(std::size_t i, std::int64_t step) {
+    const Watchdog::Call call(*watchdog_, i, step);
+    try {
+      actors_[i]->step();
+    } catch (...) {
+      rethrow_with("actor " + std::to_string(i) + " at env step " + std::to_string(step) + ": ", "");
+    }
+  }
   void refresh(Actor& actor, std::int64_t& since_refresh) {
     if (++since_refresh < runner_.get_int("policy_refresh")) return;
     since_refresh = 0;
@@ -183,7 +249,7 @@ class Run {
   }
   void drain_actor_stats() {
     for (std::size_t i = 0; i < actors_.size(); ++i) {
-      std::lock_guard lock(*actor_mutexes_[i]);
+      const auto lock = actor_locks_[i]->take();
       const ActorStats s = actors_[i]->take_stats();
       row_stats_.steps += s.steps;
       row_stats_.episodes += s.episodes;
@@ -214,7 +280,9 @@ class Run {
       std::lock_guard lock(publish_mutex_);  // only the copy: the episodes run unlocked
       evaluator_.set_parameters(published_->parameters());
     }
-    evaluations_.push_back(evaluator_.run(env_steps_));
+    // Watched step by step: the observer sees each step begin.
+    Watchdog::Call call(*watchdog_, evaluation_place(), env_steps_);
+    evaluations_.push_back(evaluator_.run(env_steps_, [&](const EvalStep&) { call.restart(env_steps_); }));
     pending_eval_ = true;
     write_learning_curves(dir_ / "learning_curves.svg", experiment_.config().experiment.get_string("name"),
                           env_.task_names, evaluations_);
@@ -297,6 +365,14 @@ class Run {
     s.learner_rng = learner_rng_.state();
     {
       std::lock_guard lock(learner_mutex_);  // a consistent learner: no step in flight
+      // Async: a fault of the learner or of an actor drained above is raised by now;
+      // it ends the run instead of a checkpoint of what it may have left half done.
+      if (failure_.raised()) failure_.rethrow();
+      // Never a non-finite parameter on disk: a run resumed from it would be lost. (A
+      // learner step that made one has ended the run already; this is the last guard.)
+      if (const std::string why = non_finite_step({}, policy_->parameters(), target_policy_->parameters()); !why.empty())
+        throw PluginFault("checkpoint at env step " + std::to_string(env_steps_) + " not written: optimizer plugin '" +
+                          experiment_.config().optimizer.plugin + "' " + why);
       s.policy = save_params(policy_->parameters());
       s.target_policy = save_params(target_policy_->parameters());
       std::ostringstream opt;
@@ -309,7 +385,7 @@ class Run {
       s.metric_count = metric_count_;
     }
     for (std::size_t i = 0; i < actors_.size(); ++i) {
-      std::lock_guard lock(*actor_mutexes_[i]);
+      const auto lock = actor_locks_[i]->take();
       s.actor_rngs.push_back(actors_[i]->rng_state());
       s.actor_episodes.push_back(actors_[i]->episode_count());
     }
@@ -320,10 +396,15 @@ class Run {
     }
     s.evaluations = evaluations_;
     const auto file = checkpoint_path(dir_, env_steps_);
-    write_checkpoint(file, s);
+    try {
+      write_checkpoint(file, s);
+    } catch (...) {
+      rethrow_with("checkpoint at env step " + std::to_string(env_steps_) + ": ", "");
+    }
     return file;
   }
   void restore(const CheckpointState& s) {
+    check_checkpoint_fits(s, env_);  // evaluations and rows index the experiment's tasks
     env_steps_ = s.env_steps;
     learner_steps_ = s.learner_steps;
     episodes_ = s.episodes;
@@ -348,7 +429,7 @@ class Run {
     } else {
       std::istringstream rep(s.replay);
       try {
-        replay_.load(rep);
+        replay_.load(rep, policy_->num_options());
       } catch (const std::exception& e) {
         throw CheckpointError(std::string("the checkpoint's replay does not fit this experiment: ") + e.what());
       }
@@ -369,7 +450,7 @@ class Run {
       for (std::size_t i = 0; i < actors_.size() && env_steps_ < budget; ++i) {
         if (draining && actors_[i]->at_episode_boundary()) continue;
         refresh(*actors_[i], since_refresh[i]);
-        actors_[i]->step();
+        step_actor(i, env_steps_ + 1);
         ++env_steps_;
         stepped = true;
         maybe_start_learning();
@@ -398,71 +479,89 @@ class Run {
     return true;
   }
 
+  // An actor thread, a learner thread, and the main thread's periodic work. The first
+  // exception of any thread stops them all; the main thread rethrows it.
   void run_async(std::int64_t budget) {
+    learn_start_atomic_ = learn_start_;
+    claimed_steps_ = env_steps_;
+    threads_done_ = false;
+    {
+      ThreadGroup threads(threads_done_);
+      for (std::size_t i = 0; i < actors_.size(); ++i)
+        threads.spawn([this, i, budget] { run_or_fail([&] { actor_loop(i, budget); }); });
+      threads.spawn([this, budget] { run_or_fail([&] { learner_loop(budget); }); });
+      while (!failure_.raised()) {
+        env_steps_ = std::min(claimed_steps_.load(), budget);
+        learn_start_ = learn_start_atomic_.load();  // for checkpoints
+        periodic(false);
+        if (env_steps_ >= budget || should_stop()) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+    if (failure_.raised()) failure_.rethrow();
+    env_steps_ = std::min(claimed_steps_.load(), budget);
+    learn_start_ = learn_start_atomic_.load();
+  }
+  // Work of an actor or the learner thread; its exception becomes the run's failure
+  // and stops the threads. A step runs under its lock, so the failure is raised before
+  // the lock is released: a checkpoint, which takes the locks, sees it.
+  bool run_or_fail(const std::function<void()>& work) {
+    try {
+      work();
+      return true;
+    } catch (...) {
+      failure_.capture_current();
+      threads_done_ = true;
+      return false;
+    }
+  }
+  void actor_loop(std::size_t i, std::int64_t budget) {
     constexpr double kSlack = 100;
     const std::int64_t min_replay = runner_.get_int("min_replay");
     const double ratio = runner_.get_float("learner_steps_per_env_step");
-    learn_start_atomic_ = learn_start_;
-    std::atomic<std::int64_t> steps{env_steps_};
-    std::atomic<bool> done{false};
-    std::vector<std::thread> threads;
-    for (std::size_t i = 0; i < actors_.size(); ++i) {
-      threads.emplace_back([&, i] {
-        std::int64_t since_refresh = 0;
-        while (!done.load(std::memory_order_relaxed)) {
-          // Rate limit (as Acme's SampleToInsertRatio): once learning runs, an actor
-          // waits while the environment is more than `kSlack` learner steps ahead of
-          // the learner_steps_per_env_step ratio, so a fast simulator cannot flood
-          // the replay with data the learner never fits.
-          if (const std::int64_t start = learn_start_atomic_.load(); start >= 0 && ratio > 0 &&
-              static_cast<double>(steps.load() - start) * ratio > static_cast<double>(learner_steps_.load()) + kSlack) {
-            std::this_thread::sleep_for(std::chrono::microseconds(100));
-            continue;
-          }
-          const std::int64_t step = steps.fetch_add(1);
-          if (step >= budget) break;
-          refresh(*actors_[i], since_refresh);
-          {
-            std::lock_guard lock(*actor_mutexes_[i]);
-            actors_[i]->step();
-          }
-          // Learning starts at the step the replay first holds min_replay transitions.
-          std::int64_t not_started = -1;
-          if (learn_start_atomic_.load() < 0 && replay_.transitions() >= min_replay)
-            learn_start_atomic_.compare_exchange_strong(not_started, learning_start_for(step + 1));
-        }
-      });
-    }
-    std::thread learner([&] {
-      while (!done.load(std::memory_order_relaxed)) {
-        bool stepped = false;
-        {
-          std::lock_guard lock(learner_mutex_);
-          if (const std::int64_t start = learn_start_atomic_.load(); start >= 0) {
-            const std::int64_t due = static_cast<std::int64_t>(
-                std::floor(static_cast<double>(std::min(steps.load(), budget) - start) * ratio));
-            if (learner_steps_ < due) {
-              learner_step();
-              stepped = true;
-            }
-          }
-        }
-        if (stepped) publish();
-        else std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::int64_t since_refresh = 0;
+    while (!threads_done_.load(std::memory_order_relaxed)) {
+      // Rate limit (as Acme's SampleToInsertRatio): once learning runs, an actor
+      // waits while the environment is more than `kSlack` learner steps ahead of
+      // the learner_steps_per_env_step ratio, so a fast simulator cannot flood
+      // the replay with data the learner never fits.
+      if (const std::int64_t start = learn_start_atomic_.load(); start >= 0 && ratio > 0 &&
+          static_cast<double>(claimed_steps_.load() - start) * ratio > static_cast<double>(learner_steps_.load()) + kSlack) {
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+        continue;
       }
-    });
-    while (true) {
-      env_steps_ = std::min(steps.load(), budget);
-      learn_start_ = learn_start_atomic_.load();  // for checkpoints
-      periodic(false);
-      if (env_steps_ >= budget || should_stop()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const std::int64_t step = claimed_steps_.fetch_add(1);
+      if (step >= budget) break;
+      refresh(*actors_[i], since_refresh);
+      {
+        std::lock_guard lock(actor_locks_[i]->mutex);
+        if (!run_or_fail([&] { step_actor(i, step + 1); })) return;
+      }
+      actor_locks_[i]->let_main_thread_in();
+      // Learning starts at the step the replay first holds min_replay transitions.
+      std::int64_t not_started = -1;
+      if (learn_start_atomic_.load() < 0 && replay_.transitions() >= min_replay)
+        learn_start_atomic_.compare_exchange_strong(not_started, learning_start_for(step + 1));
     }
-    done = true;
-    for (auto& t : threads) t.join();
-    learner.join();
-    env_steps_ = std::min(steps.load(), budget);
-    learn_start_ = learn_start_atomic_.load();
+  }
+  void learner_loop(std::int64_t budget) {
+    const double ratio = runner_.get_float("learner_steps_per_env_step");
+    while (!threads_done_.load(std::memory_order_relaxed)) {
+      bool stepped = false;
+      {
+        std::lock_guard lock(learner_mutex_);
+        if (const std::int64_t start = learn_start_atomic_.load(); start >= 0) {
+          const std::int64_t due = static_cast<std::int64_t>(
+              std::floor(static_cast<double>(std::min(claimed_steps_.load(), budget) - start) * ratio));
+          if (learner_steps_ < due) {
+            if (!run_or_fail([&] { learner_step(); })) return;
+            stepped = true;
+          }
+        }
+      }
+      if (stepped) publish();
+      else std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
   }
 
   Experiment experiment_;
@@ -475,7 +574,7 @@ class Run {
   PluginPtr<Optimizer> optimizer_;
   std::vector<MetricInfo> optimizer_metrics_;  // its metric_info(): the last columns of metrics.csv
   std::vector<std::unique_ptr<Actor>> actors_;
-  std::vector<std::unique_ptr<std::mutex>> actor_mutexes_;  // one per actor: its step vs. stats and checkpoints
+  std::vector<std::unique_ptr<ActorLock>> actor_locks_;  // one per actor: its step vs. stats and checkpoints
   Evaluator evaluator_;
   Rng learner_rng_;
   SegmentBatch batch_;
@@ -487,6 +586,8 @@ class Run {
   std::int64_t env_steps_ = 0, episodes_ = 0, blowups_ = 0, learn_start_ = -1;
   std::atomic<std::int64_t> learner_steps_{0};  // written by the learner thread, read by the main thread
   std::atomic<std::int64_t> learn_start_atomic_{-1};  // learn_start_ as the actor threads read it
+  std::atomic<std::int64_t> claimed_steps_{0};       // async: env steps the actor threads have taken on
+  std::atomic<bool> threads_done_{false};            // async: tells the actor and learner threads to stop
   std::int64_t next_eval_ = 0, next_log_ = 0, next_checkpoint_ = 0;
   double wall_offset_ = 0, last_row_time_ = 0;
   std::int64_t last_row_env_ = 0, last_row_learner_ = 0;
@@ -495,6 +596,9 @@ class Run {
   std::map<std::string, double> metric_sums_;
   std::int64_t metric_count_ = 0;
   std::mutex learner_mutex_, publish_mutex_, stats_mutex_;
+  FirstFailure failure_;  // async: the first exception of an actor or the learner thread
+  // Last: its thread reads what the members above hold, and is joined first.
+  std::unique_ptr<Watchdog> watchdog_;
 };
 
 }  // namespace

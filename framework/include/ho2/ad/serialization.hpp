@@ -8,21 +8,22 @@
 // and report a truncated, foreign, wrong-version or mismatched file with a
 // SerializationError; a failed load leaves its target unchanged.
 #include "ho2/ad/parameter_set.hpp"
+#include "ho2/errors.hpp"
 
 #include <cstdint>
 #include <filesystem>
 #include <iosfwd>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace ho2 {
 
-// Thrown for any unreadable, truncated or mismatched archive.
-class SerializationError : public std::runtime_error {
+// Thrown for any unreadable, truncated or mismatched archive (a typed error of the
+// framework, so whoever reads untrusted state can catch ho2::Error alone).
+class SerializationError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  using Error::Error;
 };
 
 inline constexpr std::uint32_t kTensorArchiveVersion = 1;

@@ -3,6 +3,7 @@
 // Seeds derive from the experiment seed, the actor's index and its episode count,
 // so a run is reproducible whatever the thread timing (in sync mode, exactly).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "ho2/plugin_ptr.hpp"
@@ -31,7 +32,9 @@ class Actor {
 
   // One environment step. At an episode boundary it first starts a new episode; a
   // step that ends the episode sends it to the replay and leaves the actor at a
-  // boundary (so a trainer can drain all actors before a checkpoint).
+  // boundary (so a trainer can drain all actors before a checkpoint). A non-finite
+  // observation or reward ends the episode as a blow-up (that step never enters the
+  // replay); a simulator that throws becomes a PluginFault naming it.
   void step();
   // True between the end of an episode and the start of the next.
   bool at_episode_boundary() const { return !in_episode_; }
@@ -48,10 +51,12 @@ class Actor {
  private:
   void begin_episode();
   void end_episode();
+  void end_episode_as_blowup();
 
   int index_;
   int num_tasks_;
   std::string task_schedule_;
+  std::string simulator_plugin_;  // its name, for faults
   ReplayBuffer& replay_;
   PluginPtr<Simulator> sim_;
   ActingPolicy policy_;

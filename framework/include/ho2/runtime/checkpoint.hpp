@@ -4,14 +4,19 @@
 // Layout: magic "HO2CKPT" + NUL, u32 format version, u64 payload size, payload,
 // u64 FNV-1a hash of the payload. The hash is checked before anything is parsed,
 // so a truncated or corrupt file is rejected whole (CheckpointError) and never
-// half-loaded.
+// half-loaded. A checkpoint is untrusted input all the same: every count is checked
+// against the bytes left before anything is allocated for it, counters against
+// bounds no run reaches; the blobs (policies, optimizer, replay) are checked by
+// their own readers against the experiment they are loaded into.
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "ho2/env_spec.hpp"
 #include "ho2/runtime/actor.hpp"
 #include "ho2/runtime/evaluator.hpp"
 
@@ -44,6 +49,16 @@ struct CheckpointState {
 
 void write_checkpoint(const std::filesystem::path& file, const CheckpointState& state);
 CheckpointState read_checkpoint(const std::filesystem::path& file);
+// The file's bytes, and back; `name` names the checkpoint in messages.
+std::string serialize_checkpoint(const CheckpointState& state);
+// The file around a payload: magic, version, size, then the payload and its checksum
+// (what serialize_checkpoint wraps its payload in; tests seal mutated payloads).
+std::string seal_checkpoint_payload(std::string_view payload);
+CheckpointState parse_checkpoint(std::string_view data, const std::string& name);
+// What of a parsed checkpoint only the experiment can check: one evaluation entry
+// per task of `env` (CheckpointError otherwise). The actor count and the blobs are
+// checked where they are restored.
+void check_checkpoint_fits(const CheckpointState& state, const EnvSpec& env);
 
 // "<run>/checkpoints/ckpt-<env_steps 12 digits>.ho2ckpt"
 std::filesystem::path checkpoint_path(const std::filesystem::path& run_dir, std::int64_t env_steps);

@@ -49,12 +49,20 @@ class ReplayBuffer {
   void sample(int steps, int batch_size, Rng& rng, SegmentBatch& batch) const;
 
   std::int64_t transitions() const;  // action slots currently stored
+  // The whole episodes stored, oldest first, as they were appended (log_probs
+  // included). Once the ring has wrapped, the oldest episode may have lost its first
+  // slots and is left out. For checks and exports; copies the data.
+  std::vector<Episode> stored_episodes() const;
   std::int64_t capacity() const { return capacity_; }
   std::int64_t bytes_per_slot() const;
 
   // Whole-buffer persistence (checkpoints with the replay).
   void save(std::ostream& out) const;
-  void load(std::istream& in);
+  // Refuses (SerializationError) an archive of another shape or capacity, or one
+  // whose slots are inconsistent or hold an option index outside [0, num_options);
+  // the buffer is unchanged then. The default admits every index a slot can hold.
+  static constexpr int kAnyOption = 1 << 15;
+  void load(std::istream& in, int num_options = kAnyOption);
 
  private:
   static constexpr std::uint8_t kAction = 1;      // slot holds an action (else closing slot)
@@ -62,6 +70,11 @@ class ReplayBuffer {
   static constexpr std::uint8_t kValid = 4;       // slot written
 
   std::int64_t wrap(std::int64_t i) const { return i % capacity_; }
+  // Throws SerializationError unless loaded arrays hold what append() could have
+  // written up to `head`: the sampler follows their flags and episode ends blindly.
+  void check_loaded(std::int64_t head, std::int64_t action_slots, const std::vector<std::uint8_t>& flags,
+                    const std::vector<std::int64_t>& episode_end, const std::vector<std::int32_t>& task,
+                    const std::vector<std::int16_t>& option, int num_options) const;
 
   int obs_size_, act_size_, num_tasks_;
   std::int64_t capacity_;

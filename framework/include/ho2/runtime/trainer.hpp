@@ -26,7 +26,10 @@ struct TrainSummary {
   std::filesystem::path last_checkpoint;
 };
 
-// Runs (or, with `resume`, continues) the experiment in `run_dir`.
+// Runs (or, with `resume`, continues) the experiment in `run_dir`. A misbehaving
+// plugin ends it with a PluginFault, a checkpoint that cannot be written with a
+// WriteError, the newest checkpoint left whole (docs/reliability.md); a call that
+// outlives runner.step_timeout_s ends the process, exit status 1.
 TrainSummary train(const ExperimentConfig& config, const std::filesystem::path& run_dir,
                    const std::optional<CheckpointState>& resume = std::nullopt);
 
