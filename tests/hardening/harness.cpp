@@ -99,7 +99,7 @@ std::string read_file(const fs::path& file) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-// The seed experiment: the point mass as shipped, with networks and replay small
+// The corpus experiment: the point mass as shipped, with networks and replay small
 // enough that a restore takes well under a millisecond.
 ho2::ExperimentConfig small_pointmass(const fs::path& experiment_file) {
   return ho2::load_experiment(experiment_file, {"policy.torso=[8]", "policy.head=[8]", "optimizer.critic_torso=[8]",
