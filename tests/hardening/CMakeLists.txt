@@ -3,7 +3,7 @@
 # readers with HO2_FUZZ=ON and Clang (README.md in this folder).
 add_library(ho2_hardening_harness STATIC harness.cpp)
 target_link_libraries(ho2_hardening_harness PUBLIC ho2_framework)
-# The plugins the seeds need: the checkpoint experiment (the point mass with HO2)
+# The plugins the starting inputs need: the checkpoint experiment (the point mass with HO2)
 # and enough libraries for the manifest corpus; the config loader finds all built.
 set(hardening_plugins pointmass options forward mpo gaussian mixture)
 

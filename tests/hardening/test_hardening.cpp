@@ -6,9 +6,9 @@
 // input that takes more than a second of CPU time (a watchdog ends the test when one
 // runs for a minute). The counts go to the test output.
 //
-// HO2_HARDENING_INPUTS and HO2_HARDENING_SEED override the count and the seed (a
+// HO2_HARDENING_INPUTS and HO2_HARDENING_SEED override the count and the random seed (a
 // longer local run); a failing input is saved under the build folder's
-// tests/hardening/failures/ for the fuzz targets to replay. The seeds themselves go
+// tests/hardening/failures/ for the fuzz targets to replay. The starting inputs go
 // to tests/hardening/corpus/<reader>/, the fuzz targets' starting corpus.
 #include <doctest/doctest.h>
 
