@@ -39,3 +39,9 @@ endif()
 add_test(NAME test_many_actors_stop COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/many_actors_stop.sh $<TARGET_FILE:ho2_cli>
                                             ${PROJECT_SOURCE_DIR}/configs/pointmass.toml)
 set_tests_properties(test_many_actors_stop PROPERTIES LABELS runtime TIMEOUT 600)
+
+# Observation normalisation: moments, scaling, checkpoint blob, acting, runtime, transfer.
+ho2_add_test(NAME test_observation_normalization SOURCES test_observation_normalization.cpp LABELS runtime TIMEOUT 600)
+if(TARGET test_observation_normalization)
+  add_dependencies(test_observation_normalization pointmass options forward mpo)
+endif()

@@ -51,15 +51,25 @@ std::vector<std::vector<std::string>> learning_rows(const fs::path& csv) {
   return rows;
 }
 
+std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& more) {
+  base.insert(base.end(), more.begin(), more.end());
+  return base;
+}
+
 const std::vector<std::string> kShort = {"runner.env_steps=2400", "runner.checkpoint_every=1000", "runner.eval_every=800",
                                          "runner.log_every=400", "runner.checkpoint_replay=true"};
 
 }  // namespace
 
-TEST_CASE("sync mode: two runs with one seed give identical metrics and parameters") {
-  const fs::path a = fresh_dir("det_a"), b = fresh_dir("det_b");
-  const TrainSummary sa = train(config(kShort), a);
-  const TrainSummary sb = train(config(kShort), b);
+namespace {
+
+// Two sync runs with one seed (and `extra` settings) give identical metrics and
+// parameters; another seed gives another run.
+void check_deterministic(const std::vector<std::string>& extra, const std::string& name) {
+  const std::vector<std::string> settings = with(kShort, extra);
+  const fs::path a = fresh_dir(name + "_det_a"), b = fresh_dir(name + "_det_b");
+  const TrainSummary sa = train(config(settings), a);
+  const TrainSummary sb = train(config(settings), b);
   CHECK(sa.env_steps == 2400);
   CHECK(sa.learner_steps > 0);
   const auto ra = learning_rows(a / "metrics.csv");
@@ -68,23 +78,22 @@ TEST_CASE("sync mode: two runs with one seed give identical metrics and paramete
   const CheckpointState ca = read_checkpoint(sa.last_checkpoint), cb = read_checkpoint(sb.last_checkpoint);
   CHECK(ca.policy == cb.policy);
   CHECK(ca.optimizer == cb.optimizer);
-  // A different seed is a different run.
-  auto other = kShort;
-  other.push_back("experiment.seed=99");
-  const fs::path c = fresh_dir("det_c");
-  train(config(other), c);
+  CHECK(ca.observation_moments == cb.observation_moments);
+  const fs::path c = fresh_dir(name + "_det_c");
+  train(config(with(settings, {"experiment.seed=99"})), c);
   CHECK(learning_rows(c / "metrics.csv") != ra);
 }
 
-TEST_CASE("sync mode: resuming from a checkpoint equals the uninterrupted run") {
-  const fs::path full = fresh_dir("resume_full");
-  const TrainSummary s = train(config(kShort), full);
+// A sync run resumed from its first periodic checkpoint equals the uninterrupted run.
+void check_resume_equals_uninterrupted(const std::vector<std::string>& extra, const std::string& name) {
+  const fs::path full = fresh_dir(name + "_resume_full");
+  const TrainSummary s = train(config(with(kShort, extra)), full);
   // The first periodic checkpoint, alone in a new run folder, is where we resume.
   std::vector<fs::path> checkpoints;
   for (const auto& f : fs::directory_iterator(full / "checkpoints")) checkpoints.push_back(f.path());
   std::sort(checkpoints.begin(), checkpoints.end());
   REQUIRE(checkpoints.size() >= 2);
-  const fs::path resumed = fresh_dir("resume_part");
+  const fs::path resumed = fresh_dir(name + "_resume_part");
   fs::create_directories(resumed / "checkpoints");
   fs::copy(checkpoints.front(), resumed / "checkpoints");
   const CheckpointState mid = read_checkpoint(checkpoints.front());
@@ -100,7 +109,29 @@ TEST_CASE("sync mode: resuming from a checkpoint equals the uninterrupted run") 
   CHECK(end_full.policy == end_resumed.policy);
   CHECK(end_full.target_policy == end_resumed.target_policy);
   CHECK(end_full.optimizer == end_resumed.optimizer);
+  CHECK(end_full.observation_moments == end_resumed.observation_moments);
+  CHECK(end_full.policy_observation_moments == end_resumed.policy_observation_moments);
   CHECK(learning_rows(full / "metrics.csv") == learning_rows(resumed / "metrics.csv"));
+}
+
+const std::vector<std::string> kNormalized = {"runner.normalize_observations=true"};
+
+}  // namespace
+
+TEST_CASE("sync mode: two runs with one seed give identical metrics and parameters") {
+  check_deterministic({}, "raw");
+}
+
+TEST_CASE("sync mode with normalize_observations: two runs with one seed are identical") {
+  check_deterministic(kNormalized, "normalized");
+}
+
+TEST_CASE("sync mode: resuming from a checkpoint equals the uninterrupted run") {
+  check_resume_equals_uninterrupted({}, "raw");
+}
+
+TEST_CASE("sync mode with normalize_observations: resuming equals the uninterrupted run") {
+  check_resume_equals_uninterrupted(kNormalized, "normalized");
 }
 
 namespace {

@@ -13,11 +13,15 @@ ActingPolicy::ActingPolicy(const Experiment& experiment)
   tape_.set_requires_grad(false);  // acting never differentiates
 }
 
-void ActingPolicy::copy_parameters(const ParameterSet& source) { policy_->parameters().copy_from(source); }
+void ActingPolicy::copy_parameters(const ParameterSet& source, const ObservationScaling& scaling) {
+  policy_->parameters().copy_from(source);
+  scaling_ = scaling;
+}
 
 ActingPolicy::Choice ActingPolicy::act(std::span<const float> observation, int task, OptionState& state, Rng& rng,
                                        bool use_mean, std::span<float> action) {
   std::copy(observation.begin(), observation.end(), observation_.data());
+  scaling_.apply(std::span<float>(observation_.data(), observation.size()));
   tape_.clear();
   const int tasks[1] = {task};
   const PolicyOutput out = policy_->forward(tape_, observation_, tasks);

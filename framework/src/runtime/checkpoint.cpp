@@ -126,6 +126,8 @@ std::string serialize_checkpoint(const CheckpointState& s) {
   w.bytes(s.target_policy);
   w.bytes(s.optimizer);
   w.bytes(s.replay);
+  w.bytes(s.observation_moments);
+  w.bytes(s.policy_observation_moments);
   w.pod(static_cast<std::uint64_t>(s.evaluations.size()));
   for (const auto& e : s.evaluations) {
     w.pod(e.env_steps);
@@ -217,6 +219,8 @@ CheckpointState parse_checkpoint(std::string_view data, const std::string& name)
   s.target_policy = r.bytes();
   s.optimizer = r.bytes();
   s.replay = r.bytes();
+  s.observation_moments = r.bytes();
+  s.policy_observation_moments = r.bytes();
   s.evaluations = read_evaluations(r, name);
   s.row_stats.steps = r.counter("row steps");
   s.row_stats.episodes = r.counter("row episodes");

@@ -27,6 +27,7 @@
 #include "ho2/runtime/replay.hpp"
 #include "ho2/runtime/transfer.hpp"
 #include "ho2/threads.hpp"
+#include "run_normalization.hpp"
 #include "run_threads.hpp"
 #include "watchdog.hpp"
 
@@ -57,7 +58,8 @@ class Run {
  public:
   Run(const ExperimentConfig& config, const std::filesystem::path& dir, const std::optional<CheckpointState>& resume)
       : experiment_(config), dir_(dir), runner_(experiment_.config().runner), env_(experiment_.env()),
-        replay_(env_, runner_.get_int("replay_capacity")), policy_(experiment_.make_policy()),
+        replay_(env_, runner_.get_int("replay_capacity")), normalization_(runner_, env_.observation_size),
+        policy_(experiment_.make_policy()),
         target_policy_(experiment_.make_policy()), published_(experiment_.make_policy()),
         inference_(experiment_.make_inference()),
         evaluator_(experiment_, static_cast<int>(runner_.get_int("eval_episodes")),
@@ -65,22 +67,23 @@ class Run {
         learner_rng_(Rng(experiment_.seed()).split(0x1ea7)) {
     set_num_threads(static_cast<int>(runner_.get_int("learner_threads")));
     // [transfer]: before the optimizer and the target policy see the parameters.
-    if (const TransferResult t = apply_transfer(experiment_.config().transfer, policy_->parameters(), resume.has_value());
-        !t.checkpoint.empty())
+    const TransferResult t = apply_transfer(experiment_.config().transfer, policy_->parameters(), resume.has_value());
+    if (!t.checkpoint.empty())
       std::cerr << "transfer: " << t.taken.size() << " parameters from " << t.checkpoint.string()
                 << (t.frozen ? " (frozen)\n" : " (fine-tuned)\n");
+    if (!resume) normalization_.adopt(t);
     target_policy_->parameters().copy_from(policy_->parameters());
     optimizer_ = experiment_.make_optimizer(experiment_.optimizer_context(*policy_, *target_policy_, *inference_));
     optimizer_metrics_ = optimizer_->metric_info();
     const std::vector<std::string> csv_columns = columns();  // before anything is written: throws on a clash
     const int actors = static_cast<int>(runner_.get_int("actors"));
     for (int i = 0; i < actors; ++i) {
-      actors_.push_back(std::make_unique<Actor>(experiment_, i, replay_));
+      actors_.push_back(std::make_unique<Actor>(experiment_, i, replay_, normalization_.statistics()));
       actor_locks_.push_back(std::make_unique<ActorLock>());
     }
     if (resume) restore(*resume);
     publish();
-    for (auto& a : actors_) a->policy().copy_parameters(published_->parameters());
+    for (auto& a : actors_) a->policy().copy_parameters(published_->parameters(), published_scaling_);
     std::filesystem::create_directories(dir_ / "checkpoints");
     write_file_atomically(dir_ / "config.toml", config.resolved_toml());
     metrics_ = std::make_unique<MetricsLog>(dir_ / "metrics.csv", csv_columns, resume.has_value(),
@@ -208,6 +211,7 @@ class Run {
   void learner_step() {
     replay_.sample(static_cast<int>(runner_.get_int("segment_length")), static_cast<int>(runner_.get_int("batch_size")),
                    learner_rng_, batch_);
+    normalization_.normalize_batch(batch_.observations);
     const std::int64_t step = learner_steps_ + 1;
     const std::string& optimizer = experiment_.config().optimizer.plugin;
     Metrics m;
@@ -229,6 +233,7 @@ class Run {
   void publish() {
     std::lock_guard lock(publish_mutex_);
     published_->parameters().copy_from(policy_->parameters());
+    published_scaling_ = normalization_.policy_scaling();
   }
 
   // ---- actors ----
@@ -245,7 +250,7 @@ class Run {
     if (++since_refresh < runner_.get_int("policy_refresh")) return;
     since_refresh = 0;
     std::lock_guard lock(publish_mutex_);
-    actor.policy().copy_parameters(published_->parameters());
+    actor.policy().copy_parameters(published_->parameters(), published_scaling_);
   }
   void drain_actor_stats() {
     for (std::size_t i = 0; i < actors_.size(); ++i) {
@@ -278,7 +283,7 @@ class Run {
   void evaluate() {
     {
       std::lock_guard lock(publish_mutex_);  // only the copy: the episodes run unlocked
-      evaluator_.set_parameters(published_->parameters());
+      evaluator_.set_parameters(published_->parameters(), published_scaling_);
     }
     // Watched step by step: the observer sees each step begin.
     Watchdog::Call call(*watchdog_, evaluation_place(), env_steps_);
@@ -378,6 +383,7 @@ class Run {
       std::ostringstream opt;
       optimizer_->save(opt);
       s.optimizer = opt.str();
+      normalization_.save(s);
     }
     {
       std::lock_guard lock(stats_mutex_);
@@ -424,6 +430,7 @@ class Run {
       throw CheckpointError("the checkpoint has " + std::to_string(s.actor_rngs.size()) + " actors, the experiment " +
                             std::to_string(actors_.size()));
     for (std::size_t i = 0; i < actors_.size(); ++i) actors_[i]->restore(s.actor_rngs[i], s.actor_episodes[i]);
+    normalization_.restore(s);
     if (s.replay.empty()) {
       learn_start_ = -1;  // without its replay, learning restarts once min_replay is refilled
     } else {
@@ -467,7 +474,7 @@ class Run {
         draining = false;
         // A resumed run starts its actors from the published policy; so does this one.
         for (std::size_t i = 0; i < actors_.size(); ++i) {
-          actors_[i]->policy().copy_parameters(published_->parameters());
+          actors_[i]->policy().copy_parameters(published_->parameters(), published_scaling_);
           since_refresh[i] = 0;
         }
       }
@@ -569,7 +576,9 @@ class Run {
   const Settings& runner_;
   const EnvSpec& env_;
   ReplayBuffer replay_;
+  RunNormalization normalization_;
   PluginPtr<PolicyHead> policy_, target_policy_, published_;
+  ObservationScaling published_scaling_;  // the observation scaling published_ was trained with
   PluginPtr<InferenceEngine> inference_;
   PluginPtr<Optimizer> optimizer_;
   std::vector<MetricInfo> optimizer_metrics_;  // its metric_info(): the last columns of metrics.csv
@@ -619,7 +628,8 @@ EvalResult evaluate_checkpoint(const CheckpointState& checkpoint, const std::fil
   auto policy = experiment.make_policy();
   load_params(policy->parameters(), checkpoint.policy, "policy");
   Evaluator evaluator(experiment, episodes_per_task, config.runner.get_string("eval_action") == "mean");
-  evaluator.set_parameters(policy->parameters());
+  evaluator.set_parameters(policy->parameters(),
+                           checkpoint_policy_scaling(checkpoint, config.runner, experiment.env().observation_size));
   return evaluator.run(checkpoint.env_steps, observer);
 }
 

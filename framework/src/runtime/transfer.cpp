@@ -89,6 +89,7 @@ TransferResult apply_transfer(const Settings& transfer, ParameterSet& policy, bo
   }
   TransferResult result = transfer_parameters(policy, tensors, reuse, fine_tune, file->string());
   result.checkpoint = *file;
+  result.policy_observation_moments = source.policy_observation_moments;
   return result;
 }
 

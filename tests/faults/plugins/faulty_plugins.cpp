@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "../../support/line_world.hpp"
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/optimizer.hpp"
 #include "ho2/policy_head.hpp"
@@ -34,22 +35,12 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 class FaultySimulator final : public ho2::Simulator {
  public:
   explicit FaultySimulator(const ho2::Settings& s)
-      : fault_(s.get_string("fault")), every_(s.get_int("fault_every")),
-        delay_(std::chrono::duration<double>(s.get_float("step_seconds"))) {
-    spec_.groups = {{"proprio", 0, 1}};
-    spec_.observation_size = 1;
-    spec_.action_size = 1;
-    spec_.action_low = {-1.f};
-    spec_.action_high = {1.f};
-    spec_.task_names = {"reach"};
-    spec_.max_episode_steps = static_cast<int>(s.get_int("max_episode_steps"));
-    spec_.control_dt = 0.1;
-  }
+      : spec_(ho2_test::line_world_spec(static_cast<int>(s.get_int("max_episode_steps")))), fault_(s.get_string("fault")),
+        every_(s.get_int("fault_every")), delay_(std::chrono::duration<double>(s.get_float("step_seconds"))) {}
   const ho2::EnvSpec& spec() const override { return spec_; }
   void reset(std::uint64_t seed, int, std::span<float> obs) override {
-    x_ = static_cast<float>(seed % 7) * 0.1f;
-    t_ = 0;
-    obs[0] = fault_ == "nan_reset" && ++resets_ % every_ == 0 ? kNaN : x_;
+    const float x = world_.reset(seed);
+    obs[0] = fault_ == "nan_reset" && ++resets_ % every_ == 0 ? kNaN : x;
   }
   ho2::StepResult step(std::span<const float> a, std::span<float> obs, std::span<float> rewards) override {
     if (delay_.count() > 0) std::this_thread::sleep_for(delay_);
@@ -57,11 +48,10 @@ class FaultySimulator final : public ho2::Simulator {
     if (fault && fault_ == "throw")
       throw std::runtime_error("faulty: injected failure at step " + std::to_string(steps_) + " of this instance");
     if (fault && fault_ == "hang") hang();
-    x_ += 0.1f * std::clamp(a[0], -1.f, 1.f);
-    obs[0] = fault && fault_ == "nan_observation" ? kNaN : x_;
-    rewards[0] = fault && fault_ == "nan_reward" ? kNaN : -std::abs(x_);
     ho2::StepResult r;
-    r.truncated = ++t_ >= spec_.max_episode_steps;
+    r.truncated = world_.move(a[0], spec_.max_episode_steps);
+    obs[0] = fault && fault_ == "nan_observation" ? kNaN : world_.x;
+    rewards[0] = fault && fault_ == "nan_reward" ? kNaN : world_.reward();
     return r;
   }
 
@@ -71,8 +61,7 @@ class FaultySimulator final : public ho2::Simulator {
   std::int64_t every_;
   std::chrono::duration<double> delay_;
   std::int64_t steps_ = 0, resets_ = 0;
-  float x_ = 0;
-  int t_ = 0;
+  ho2_test::LineWorld world_;
 };
 
 constexpr ho2::SettingSpec kSimulatorSettings[] = {

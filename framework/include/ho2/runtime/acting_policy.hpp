@@ -1,7 +1,8 @@
 #pragma once
 // A policy as an actor runs it: one observation row in, an option and an action
 // out. Owns its own PolicyHead instance (refreshed from the learner's parameters)
-// and its own inference engine for the online option draw.
+// and its own inference engine for the online option draw, and the observation
+// scaling its parameters were trained with.
 #include <span>
 
 #include "ho2/ad/tape.hpp"
@@ -9,6 +10,7 @@
 #include "ho2/plugin_ptr.hpp"
 #include "ho2/policy_head.hpp"
 #include "ho2/rng.hpp"
+#include "ho2/runtime/observation_normalizer.hpp"
 
 namespace ho2 {
 
@@ -28,13 +30,14 @@ class ActingPolicy {
   Choice act(std::span<const float> observation, int task, OptionState& state, Rng& rng, bool use_mean,
              std::span<float> action);
 
-  // Copies the learner's parameters.
-  void copy_parameters(const ParameterSet& source);
+  // Copies the learner's parameters and the observation scaling published with them.
+  void copy_parameters(const ParameterSet& source, const ObservationScaling& scaling);
   PolicyHead& policy() { return *policy_; }
 
  private:
   PluginPtr<PolicyHead> policy_;
   PluginPtr<InferenceEngine> inference_;
+  ObservationScaling scaling_;
   Tape tape_;
   Matrix observation_;
   std::vector<float> controller_probs_, termination_probs_;

@@ -15,6 +15,7 @@
 namespace ho2 {
 
 class Experiment;
+class ObservationStatistics;
 
 // Counters an actor accumulates; the trainer drains them into metrics rows.
 struct ActorStats {
@@ -28,7 +29,9 @@ struct ActorStats {
 
 class Actor {
  public:
-  Actor(const Experiment& experiment, int index, ReplayBuffer& replay);
+  // `statistics`, when set, records the observations of every episode the actor
+  // sends to the replay (runner.normalize_observations).
+  Actor(const Experiment& experiment, int index, ReplayBuffer& replay, ObservationStatistics* statistics = nullptr);
 
   // One environment step. At an episode boundary it first starts a new episode; a
   // step that ends the episode sends it to the replay and leaves the actor at a
@@ -58,6 +61,7 @@ class Actor {
   std::string task_schedule_;
   std::string simulator_plugin_;  // its name, for faults
   ReplayBuffer& replay_;
+  ObservationStatistics* statistics_;
   PluginPtr<Simulator> sim_;
   ActingPolicy policy_;
   Rng rng_;

@@ -22,7 +22,7 @@
 
 namespace ho2 {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 struct CheckpointState {
   std::string config_toml;  // the resolved experiment the run was started with
@@ -39,6 +39,10 @@ struct CheckpointState {
   std::string target_policy;  // parameter archive of the target policy
   std::string optimizer;  // Optimizer::save
   std::string replay;     // ReplayBuffer::save, or empty
+  // ObservationMoments::save of the running observation statistics and of those the
+  // saved policy was trained with; empty without runner.normalize_observations.
+  std::string observation_moments;
+  std::string policy_observation_moments;
   std::vector<EvalResult> evaluations;
   // The metrics row in progress, so a resumed run writes the same rows.
   ActorStats row_stats;

@@ -38,8 +38,11 @@ using EvalObserver = std::function<void(const EvalStep&)>;
 class Evaluator {
  public:
   Evaluator(const Experiment& experiment, int episodes_per_task, bool use_mean);
-  // Takes a copy of the policy's parameters for the next run().
-  void set_parameters(const ParameterSet& parameters) { policy_.copy_parameters(parameters); }
+  // Takes a copy of the policy's parameters and their observation scaling for the
+  // next run().
+  void set_parameters(const ParameterSet& parameters, const ObservationScaling& scaling) {
+    policy_.copy_parameters(parameters, scaling);
+  }
   // Runs the episodes; `env_steps` labels the result. `observer`, when set, sees
   // every step.
   EvalResult run(std::int64_t env_steps, const EvalObserver& observer = {});

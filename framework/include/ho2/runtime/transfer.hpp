@@ -45,6 +45,9 @@ struct TransferResult {
   std::filesystem::path checkpoint;  // the source file
   std::vector<std::string> taken;    // parameter names copied, in the target's order
   bool frozen = false;
+  // The source policy's observation statistics (CheckpointState::policy_observation_moments):
+  // empty when it was trained without runner.normalize_observations.
+  std::string policy_observation_moments;
 };
 
 // Copies every parameter of `target` that belongs to one of `reuse` from `source`
