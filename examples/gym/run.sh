@@ -17,6 +17,7 @@
 # HO2        the ho2 program (default: ./ho2.sh build, then build/bin/ho2)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source examples/lib/runs.sh
 seeds=${SEEDS:-1}
 tasks=${TASKS:-hopper halfcheetah walker2d ant}
 algos=${ALGOS:-mpo rhpo ho2 ho2_limited_switches}
@@ -26,17 +27,6 @@ if [ -z "${HO2:-}" ]; then
   ./ho2.sh build
   HO2=build/bin/ho2
 fi
-
-# The env_steps of the newest metrics row (0 without one).
-trained_steps() {
-  [ -f "$1/metrics.csv" ] || { echo 0; return; }
-  awk -F, 'NR > 1 { s = $1 } END { print s + 0 }' "$1/metrics.csv"
-}
-
-# runner.env_steps as `ho2 check` resolves the config.
-budget_of() {
-  "$HO2" check "$1" "${@:2}" | awk -F' = ' '/^\[runner\]/ { r = 1; next } /^\[/ { r = 0 } r && $1 == "env_steps" { print $2 }'
-}
 
 for task in $tasks; do
   runs=()
@@ -49,14 +39,7 @@ for task in $tasks; do
       sets=(--set experiment.seed="$seed")
       [ -n "${ENV_STEPS:-}" ] && sets+=(--set runner.env_steps="$ENV_STEPS")
       for s in ${SETS:-}; do sets+=(--set "$s"); done
-      budget=$(budget_of "$config" "${sets[@]}")
-      if [ "$(trained_steps "$run")" -ge "$budget" ]; then continue; fi
-      if compgen -G "$run/checkpoints/ckpt-*.ho2ckpt" > /dev/null; then
-        "$HO2" train --resume "$run" "${sets[@]}"
-      else
-        rm -rf "$run"
-        "$HO2" train "$config" --out "$run" "${sets[@]}"
-      fi
+      train_or_resume "$config" "$run" "${sets[@]}"
     done
   done
   [ ${#runs[@]} -gt 0 ] || continue
