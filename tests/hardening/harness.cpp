@@ -200,9 +200,6 @@ void CheckpointTarget::restore(const ho2::CheckpointState& s) {
   load_archive(target_policy_->parameters(), s.target_policy);
   std::istringstream optimizer(s.optimizer);
   optimizer_->load(optimizer);
-  if (s.actor_rngs.size() != actors_)
-    throw ho2::CheckpointError("the checkpoint has " + std::to_string(s.actor_rngs.size()) + " actors, the experiment " +
-                               std::to_string(actors_));
   ho2::Rng rng;
   rng.set_state(s.learner_rng);
   for (const auto& state : s.actor_rngs) rng.set_state(state);

@@ -426,10 +426,7 @@ class Run {
     } catch (const std::exception& e) {
       throw CheckpointError(std::string("the checkpoint's optimizer state does not fit this experiment: ") + e.what());
     }
-    if (s.actor_rngs.size() != actors_.size())
-      throw CheckpointError("the checkpoint has " + std::to_string(s.actor_rngs.size()) + " actors, the experiment " +
-                            std::to_string(actors_.size()));
-    for (std::size_t i = 0; i < actors_.size(); ++i) actors_[i]->restore(s.actor_rngs[i], s.actor_episodes[i]);
+    restore_actors(s);
     normalization_.restore(s);
     if (s.replay.empty()) {
       learn_start_ = -1;  // without its replay, learning restarts once min_replay is refilled
@@ -446,6 +443,18 @@ class Run {
     metric_sums_ = std::map<std::string, double>(s.metric_sums.begin(), s.metric_sums.end());
     metric_count_ = s.metric_count;
     pending_eval_ = s.pending_eval;
+  }
+
+  // The actors the checkpoint and this run have in common continue their random
+  // streams; further ones start as a fresh run's actors of their index would. (A run
+  // resumed with another actor count continues, but no longer equals an
+  // uninterrupted one.)
+  void restore_actors(const CheckpointState& s) {
+    const std::size_t kept = std::min(s.actor_rngs.size(), actors_.size());
+    for (std::size_t i = 0; i < kept; ++i) actors_[i]->restore(s.actor_rngs[i], s.actor_episodes[i]);
+    if (s.actor_rngs.size() != actors_.size())
+      std::cerr << "resume: the checkpoint has " << s.actor_rngs.size() << " actors, this run " << actors_.size()
+                << (actors_.size() > kept ? "; the new ones start fresh\n" : "; the others' random states are dropped\n");
   }
 
   // ---- the two modes ----
