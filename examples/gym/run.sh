@@ -18,7 +18,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source examples/lib/runs.sh
-seeds=${SEEDS:-1}
 tasks=${TASKS:-hopper halfcheetah walker2d ant}
 algos=${ALGOS:-mpo rhpo ho2 ho2_limited_switches}
 at=${AT:-100000,300000,1000000}
@@ -33,14 +32,7 @@ for task in $tasks; do
   for algo in $algos; do
     config=configs/gym_${task}_${algo}.toml
     [ -f "$config" ] || { echo "examples/gym: no $config, skipped" >&2; continue; }
-    for seed in $(seq 0 $((seeds - 1))); do
-      run=$out/$task/$algo-seed$seed
-      runs+=("$run")
-      sets=(--set experiment.seed="$seed")
-      [ -n "${ENV_STEPS:-}" ] && sets+=(--set runner.env_steps="$ENV_STEPS")
-      for s in ${SETS:-}; do sets+=(--set "$s"); done
-      train_or_resume "$config" "$run" "${sets[@]}"
-    done
+    train_seeds "$config" "$out/$task/$algo"
   done
   [ ${#runs[@]} -gt 0 ] || continue
   "$HO2" plot "${runs[@]}" --out "$out/$task.svg" --title "$task"

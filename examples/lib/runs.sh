@@ -1,5 +1,6 @@
 # Shell functions the example pipelines share (sourced, not run): train a run unless
-# it is finished, resume it when it has a checkpoint. They call "$HO2" (the ho2 program).
+# it is finished, resume it when it has a checkpoint, once per seed. They call "$HO2"
+# (the ho2 program) and read SEEDS, ENV_STEPS and SETS as the pipelines document them.
 
 # The env_steps of a run's newest metrics row (0 without one).
 trained_steps() {
@@ -26,4 +27,18 @@ train_or_resume() {
     rm -rf "$run"
     "$HO2" train "$config" --out "$run" "$@"
   fi
+}
+
+# train_seeds CONFIG PREFIX: train_or_resume of PREFIX-seed0 .. PREFIX-seed<SEEDS-1>,
+# each with its experiment.seed, ENV_STEPS (when set) and SETS; appends the run
+# folders to the caller's array `runs`.
+train_seeds() {
+  local config=$1 prefix=$2 seed s
+  for seed in $(seq 0 $((${SEEDS:-1} - 1))); do
+    local sets=(--set experiment.seed="$seed")
+    [ -n "${ENV_STEPS:-}" ] && sets+=(--set runner.env_steps="$ENV_STEPS")
+    for s in ${SETS:-}; do sets+=(--set "$s"); done
+    runs+=("$prefix-seed$seed")
+    train_or_resume "$config" "$prefix-seed$seed" "${sets[@]}"
+  done
 }

@@ -17,7 +17,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source examples/lib/runs.sh
-seeds=${SEEDS:-1}
 domains=${DOMAINS:-ball_in_cup stacking}
 algos=${ALGOS:-mpo rhpo ho2}
 out=${OUT:-runs/multitask}
@@ -35,14 +34,7 @@ for domain in $domains; do
   for algo in $algos; do
     config=$(config_of "$domain" "$algo")
     [ -f "$config" ] || { echo "examples/multitask: no $config, skipped" >&2; continue; }
-    for seed in $(seq 0 $((seeds - 1))); do
-      run=$out/$domain/$algo-seed$seed
-      runs+=("$run")
-      sets=(--set experiment.seed="$seed")
-      [ -n "${ENV_STEPS:-}" ] && sets+=(--set runner.env_steps="$ENV_STEPS")
-      for s in ${SETS:-}; do sets+=(--set "$s"); done
-      train_or_resume "$config" "$run" "${sets[@]}"
-    done
+    train_seeds "$config" "$out/$domain/$algo"
   done
   [ ${#runs[@]} -gt 0 ] || continue
   "$HO2" plot "${runs[@]}" --per-task --out "$out/$domain.svg" --title "$domain"
