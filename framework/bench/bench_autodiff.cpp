@@ -3,11 +3,16 @@
 // plain Eigen products of exactly the same shapes. FLOPs count the matrix products
 // only: per layer Y = X W, dW = X^T dY, dX = dY W^T, 2 m n k each. The input is a
 // parameter so that the first layer's dX is computed as well and both sides do the
-// same products. Prints one "key value" line per figure.
+// same products. Then the HO2 paper's pixel torso (appendix B.2: 64x64x3 images, 3
+// conv layers of [128, 64, 64] channels, kernels 4, 3, 3, stride 2, elu) at batch 256:
+// images per second forward and forward + backward (conv_* keys). Prints one
+// "key value" line per figure.
 #include "ho2/ad/ad.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 namespace {
@@ -80,6 +85,33 @@ double gemm_seconds(int rows) {
   });
 }
 
+// The pixel torso's forward (and, with `train`, backward) at `batch` images.
+double conv_torso_seconds(int batch, bool train) {
+  ho2::Rng rng(2);
+  const ho2::Conv2dShape layers[] = {{64, 64, 3, 4, 2, 0}, {31, 31, 128, 3, 2, 0}, {15, 15, 64, 3, 2, 0}};
+  const int filters[] = {128, 64, 64};
+  ho2::ParameterSet params;
+  std::vector<ho2::Parameter*> weights, biases;
+  for (int l = 0; l < 3; ++l) {
+    const ho2::Conv2dShape& s = layers[l];
+    const int fan_in = s.kernel * s.kernel * s.channels;
+    weights.push_back(&params.add("conv" + std::to_string(l) + ".weight", fan_in, filters[l]));
+    weights.back()->value = ho2::Matrix::Random(fan_in, filters[l]) / std::sqrt(static_cast<float>(fan_in));
+    biases.push_back(&params.add("conv" + std::to_string(l) + ".bias", 1, filters[l]));
+  }
+  const ho2::Matrix images = ho2::Matrix::Random(batch, 64 * 64 * 3);
+  const ho2::Matrix out_weights = ho2::Matrix::Random(batch, 7 * 7 * 64);
+  ho2::Tape tape;
+  tape.set_requires_grad(train);
+  return time_per_call([&] {
+    tape.clear();
+    params.zero_grad();
+    ho2::Var h = tape.constant(images);
+    for (int l = 0; l < 3; ++l) h = ho2::conv2d_elu(h, tape.param(*weights[l]), tape.param(*biases[l]), layers[l]);
+    if (train) tape.backward(ho2::sum(h * tape.constant(out_weights)));
+  });
+}
+
 }  // namespace
 
 int main() {
@@ -94,6 +126,13 @@ int main() {
       std::printf("ratio_rows%d_t%d %.3f\n", rows, threads, mlp / gemm);
       std::fflush(stdout);
     }
+  }
+  constexpr int kConvBatch = 256;
+  for (int threads : {1, 2}) {
+    ho2::set_num_threads(threads);
+    std::printf("conv_images_per_s_forward_t%d %.1f\n", threads, kConvBatch / conv_torso_seconds(kConvBatch, false));
+    std::printf("conv_images_per_s_train_t%d %.1f\n", threads, kConvBatch / conv_torso_seconds(kConvBatch, true));
+    std::fflush(stdout);
   }
   return 0;
 }

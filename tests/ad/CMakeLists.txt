@@ -1,7 +1,7 @@
 # The differentiable core: op and module gradient checks, distributions, Rng,
 # optimizer and serialization.
 ho2_add_test(NAME ad_tests
-  SOURCES test_ops.cpp test_gemm.cpp test_modules.cpp test_distributions.cpp test_rng.cpp test_optim.cpp
+  SOURCES test_ops.cpp test_conv.cpp test_gemm.cpp test_modules.cpp test_distributions.cpp test_rng.cpp test_optim.cpp
   LABELS ad)
 
 # The same tests on each kernel set below the CPU's best (HO2_KERNELS, ho2/ad/gemm.hpp);

@@ -44,6 +44,27 @@ BasicVar<T> linear_elu_head(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, BasicVa
 // Transpose.
 template <class T> BasicVar<T> transpose(BasicVar<T> x);
 
+// ---- convolution ----
+// A batch of images, one image per row, channels last: row n holds image n's
+// height x width x channels values, pixel (i, j) channel c at (i * width + j) *
+// channels + c. A square kernel with stride and zero padding maps it to
+// out_height() x out_width() x filters in the same layout, so a torso's flatten is
+// free.
+struct Conv2dShape {
+  int height = 0, width = 0, channels = 0;
+  int kernel = 1, stride = 1, padding = 0;
+  int out_height() const { return (height + 2 * padding - kernel) / stride + 1; }
+  int out_width() const { return (width + 2 * padding - kernel) / stride + 1; }
+};
+// x (N x height*width*channels) convolved with w ((kernel * kernel * channels) x
+// filters, rows in (kernel row, kernel column, channel) order) plus the bias row b
+// (1 x filters): N x (out_height * out_width * filters). One im2col of the whole
+// batch and one product (ho2/ad/gemm.hpp); the backward reuses those columns.
+template <class T> BasicVar<T> conv2d(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, const Conv2dShape& shape);
+// elu(conv2d(x, w, b)) as one node, the activation applied as the product is stored
+// and the backward reading the output only (as linear_elu).
+template <class T> BasicVar<T> conv2d_elu(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, const Conv2dShape& shape);
+
 // ---- broadcasting binary ops: each dimension must match or be 1 in one operand ----
 // (row vectors 1 x C, column vectors R x 1 and 1 x 1 scalars broadcast).
 // Elementwise a + b.
