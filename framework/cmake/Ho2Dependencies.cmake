@@ -56,4 +56,9 @@ if(NOT HO2_PACKAGE_CONSUMER)
   set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_include_dirs}")
   find_package(Bullet 3.24 QUIET)
   ho2_require(BULLET_FOUND "Bullet 3.24" libbullet-dev)
+  # Offscreen rendering of the MuJoCo tasks: EGL (glvnd) with Mesa's llvmpipe when
+  # no GPU is there; libOpenGL is the GL that MuJoCo's own loader finds in-process.
+  find_package(OpenGL QUIET COMPONENTS EGL OpenGL)
+  ho2_require(OpenGL_EGL_FOUND "EGL (offscreen rendering)" "libegl-dev libegl-mesa0 libgl1-mesa-dri")
+  ho2_require(OpenGL_OpenGL_FOUND "OpenGL (offscreen rendering)" "libgl-dev libgl1-mesa-dri")
 endif()

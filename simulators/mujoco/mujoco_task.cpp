@@ -5,6 +5,7 @@
 
 #include "ho2/sim/action.hpp"
 #include "model_cache.hpp"
+#include "mujoco_errors.hpp"
 
 namespace ho2::mujoco {
 namespace {
@@ -25,6 +26,7 @@ MujocoTask::MujocoTask(const Settings& settings, MujocoTaskOptions options)
     : model_(shared_model(resolve_model_path(settings, options.model_file))), options_(std::move(options)) {
   if (options_.frame_skip < 1 || options_.max_episode_steps < 1)
     throw std::invalid_argument("mujoco: frame_skip and max_episode_steps must be positive");
+  install_error_handler();
   data_ = mj_makeData(model_.get());
   if (data_ == nullptr) throw std::runtime_error("mujoco: cannot allocate mjData for " + options_.model_file);
   valid_qpos_.resize(model_->nq);
