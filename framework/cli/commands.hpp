@@ -23,5 +23,6 @@ void add_train_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
 void add_analyze_command(CLI::App& app, Action& action);
 void add_plot_command(CLI::App& app, Action& action);
+void add_video_command(CLI::App& app, Action& action);
 
 }  // namespace ho2

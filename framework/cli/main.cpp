@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   ho2::add_describe_command(app, action);
   ho2::add_analyze_command(app, action);
   ho2::add_plot_command(app, action);
+  ho2::add_video_command(app, action);
   ho2::add_conformance_command(app, action);
   try {
     app.parse(argc, argv);

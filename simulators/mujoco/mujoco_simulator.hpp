@@ -21,6 +21,10 @@ class MujocoSimulator final : public Simulator {
                   std::span<float> rewards) override {
     return task_->step(action, observation, rewards);
   }
+  std::vector<std::string> cameras() const override { return task_->cameras(); }
+  void render(const std::string& camera, int width, int height, std::span<std::uint8_t> rgb) override {
+    task_->render(camera, width, height, rgb);
+  }
 
  private:
   std::unique_ptr<Simulator> task_;

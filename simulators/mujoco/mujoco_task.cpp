@@ -36,6 +36,18 @@ MujocoTask::MujocoTask(const Settings& settings, MujocoTaskOptions options)
 
 MujocoTask::~MujocoTask() { mj_deleteData(data_); }
 
+std::vector<std::string> MujocoTask::cameras() const {
+  std::vector<std::string> names = {"free"};
+  for (int c = 0; c < model_->ncam; ++c) names.emplace_back(mj_id2name(model_.get(), mjOBJ_CAMERA, c));
+  return names;
+}
+
+void MujocoTask::render(const std::string& camera, int width, int height, std::span<std::uint8_t> rgb) {
+  if (!renderer_ || renderer_->settings().width != width || renderer_->settings().height != height)
+    renderer_ = std::make_unique<OffscreenRenderer>(*model_, RenderSettings{width, height});
+  renderer_->render(*data_, renderer_->camera_id(camera), rgb);
+}
+
 void MujocoTask::set_spec(EnvSpec spec) {
   if (spec.action_low.empty() && spec.action_high.empty()) {
     if (spec.action_size != model_->nu)

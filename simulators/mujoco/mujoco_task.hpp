@@ -22,6 +22,7 @@
 #include "ho2/rng.hpp"
 #include "ho2/settings.hpp"
 #include "ho2/simulator.hpp"
+#include "render/offscreen_renderer.hpp"
 
 namespace ho2::mujoco {
 
@@ -47,6 +48,10 @@ class MujocoTask : public Simulator {
   void reset(std::uint64_t seed, int task, std::span<float> observation) final;
   StepResult step(std::span<const float> action, std::span<float> observation,
                   std::span<float> rewards) final;
+  // "free" (MuJoCo's default view of the whole model), then the model's cameras.
+  std::vector<std::string> cameras() const final;
+  // Through an OffscreenRenderer made on first use for this size (and kept).
+  void render(const std::string& camera, int width, int height, std::span<std::uint8_t> rgb) final;
 
   const mjModel& model() const { return *model_; }
   const mjData& data() const { return *data_; }
@@ -76,6 +81,7 @@ class MujocoTask : public Simulator {
 
   std::shared_ptr<const mjModel> model_;
   mjData* data_ = nullptr;
+  std::unique_ptr<OffscreenRenderer> renderer_;
   MujocoTaskOptions options_;
   EnvSpec spec_;
   Rng rng_;

@@ -4,9 +4,11 @@
 // or cause another, and every exception becomes a failed check with its message.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <set>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -524,6 +526,39 @@ std::string check_reset_after_termination(const SimulatorMaker& make, const EnvS
          " and mid-episode, reset matched a fresh instance";
 }
 
+// A simulator without cameras refuses render() with std::invalid_argument; one with
+// cameras renders each at a small size, one state twice to the same bytes, and refuses
+// an unknown camera and a buffer of the wrong size with std::invalid_argument.
+std::string check_rendering(const SimulatorMaker& make, const EnvSpec& spec, const SimulatorConformanceOptions& options) {
+  SimulatorPtr sim = make_simulator(make);
+  const std::vector<std::string> cameras = sim->cameras();
+  constexpr int kWidth = 16, kHeight = 12;
+  std::vector<std::uint8_t> rgb(kWidth * kHeight * 3), again(rgb.size()), short_buffer(5);
+  const auto refuses = [&](const std::string& camera, std::span<std::uint8_t> buffer, const std::string& what) {
+    try {
+      sim->render(camera, kWidth, kHeight, buffer);
+    } catch (const std::invalid_argument&) {
+      return;
+    }
+    fail("render accepted " + what);
+  };
+  std::vector<float> observation(static_cast<std::size_t>(spec.observation_size));
+  sim->reset(options.seed, 0, observation);
+  if (cameras.empty()) {
+    refuses("free", rgb, "a camera although cameras() is empty");
+    return std::string("no cameras, and render refuses one");
+  }
+  refuses("no camera of this name", rgb, "an unknown camera");
+  refuses(cameras.front(), short_buffer, "a buffer of the wrong size");
+  for (const std::string& camera : cameras) {
+    sim->render(camera, kWidth, kHeight, rgb);
+    sim->render(camera, kWidth, kHeight, again);
+    if (rgb != again) fail("camera '" + camera + "' rendered one state to different images");
+  }
+  return std::to_string(cameras.size()) + " camera(s) render one state to the same image; an unknown camera and a " +
+         "wrong buffer are refused";
+}
+
 }  // namespace
 
 ConformanceReport check_simulator(const std::function<PluginPtr<Simulator>()>& make,
@@ -557,6 +592,7 @@ ConformanceReport check_simulator(const std::function<PluginPtr<Simulator>()>& m
   run_check(report, "finite_under_extreme_actions",
             [&] { return check_finite_under_extreme_actions(make, spec, options); });
   run_check(report, "reset_after_termination", [&] { return check_reset_after_termination(make, spec, options); });
+  run_check(report, "rendering", [&] { return check_rendering(make, spec, options); });
   return report;
 }
 

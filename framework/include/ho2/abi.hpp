@@ -16,7 +16,8 @@ namespace ho2 {
 // 5: build fingerprint in the manifest
 // 6: the tape's extension types public (TapeNode, BackwardFn); option machinery,
 //    task logic and conformance suites in libraries of their own
-inline constexpr std::uint32_t kAbiVersion = 6;
+// 7: Simulator::cameras and Simulator::render
+inline constexpr std::uint32_t kAbiVersion = 7;
 inline constexpr std::uint32_t kManifestMagic = 0x484F3250u;  // "HO2P"
 
 enum class PluginKind : std::uint32_t { Simulator = 0, PolicyHead = 1, InferenceEngine = 2, Optimizer = 3 };

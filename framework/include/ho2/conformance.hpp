@@ -36,7 +36,8 @@ struct ConformanceReport {
 // Simulator suite: spec consistency, bounds and clipping, wrong-size action
 // rejection, determinism under reset(seed), reward-vector length, termination
 // semantics, finite outputs under extreme random actions for `random_steps` steps,
-// reset after termination.
+// reset after termination, rendering (deterministic frames of every camera; unknown
+// cameras and wrong buffers refused).
 struct SimulatorConformanceOptions {
   int random_steps = 10000;
   std::uint64_t seed = 1;

@@ -13,6 +13,9 @@
 //   kept apart; after either, the next call must be `reset`.
 #include <cstdint>
 #include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "ho2/env_spec.hpp"
 
@@ -40,6 +43,19 @@ class Simulator {
   // task (spec().num_tasks() floats), whichever task is active.
   virtual StepResult step(std::span<const float> action, std::span<float> observation,
                           std::span<float> rewards) = 0;
+
+  // Views a person can watch a policy from (`ho2 video`): the camera names render()
+  // accepts, first the default one. Empty (the default) for a simulator that cannot
+  // render.
+  virtual std::vector<std::string> cameras() const { return {}; }
+  // Renders the current state from `camera` into `rgb`: height x width x 3 bytes,
+  // the top image row first. Throws std::invalid_argument for a camera not in
+  // cameras() or a buffer of another size, std::runtime_error when rendering is not
+  // available on this machine (the message says what is missing).
+  virtual void render(const std::string& camera, int width, int height, std::span<std::uint8_t> rgb) {
+    (void)width, (void)height, (void)rgb;
+    throw std::invalid_argument("this simulator has no camera '" + camera + "': it cannot render");
+  }
 };
 
 }  // namespace ho2

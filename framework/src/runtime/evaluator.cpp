@@ -55,7 +55,7 @@ EvalResult Evaluator::run(std::int64_t env_steps, const EvalObserver& observer) 
       // ends the episode; its return is that of the steps before.
       for (int t = 0; t < env.max_episode_steps && all_finite(obs); ++t) {
         const int option = policy_.act(obs, task, state, rng, use_mean_, action).option;
-        if (observer) observer({task, e, t, option, obs, action});
+        if (observer) observer({task, e, t, option, obs, action, ret, sim_.get()});
         StepResult r;
         try {
           r = sim_->step(action, obs, rewards);

@@ -32,6 +32,10 @@ struct EvalStep {
   int option = 0;
   std::span<const float> observation;  // s_t
   std::span<const float> action;       // a_t
+  double episode_return = 0;           // the task's reward summed over the steps before t
+  // The evaluation's simulator, in state s_t: an observer may render it (`ho2 video`)
+  // but must not step or reset it.
+  Simulator* simulator = nullptr;
 };
 using EvalObserver = std::function<void(const EvalStep&)>;
 
