@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "elu_gradient.hpp"
 #include "ho2/ad/gemm.hpp"
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"
@@ -109,15 +110,12 @@ void conv2d_backward(BasicTape<T>& tape, int id) {
   convolution_backward(tape, n, n.grad);
 }
 
-// y = elu(v) keeps only y: the gradient at v is g * (min(y, 0) + 1) (as linear_elu).
+// y = elu(v) keeps only y: aux2 gets the gradient at the pre-activation (aux holds
+// the columns).
 template <class T>
 void conv2d_elu_backward(BasicTape<T>& tape, int id) {
   TapeNode<T>& n = tape.node(id);
-  n.aux2.resize(n.grad.rows(), n.grad.cols());
-  parallel_rows(n.grad.rows(), n.grad.cols(), [&](Eigen::Index s, Eigen::Index c) {
-    n.aux2.middleRows(s, c).array() =
-        n.grad.middleRows(s, c).array() * (n.value.middleRows(s, c).array().min(T(0)) + T(1));
-  });
+  detail::elu_input_gradient(n, n.aux2);
   convolution_backward(tape, n, n.aux2);
 }
 

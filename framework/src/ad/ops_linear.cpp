@@ -1,5 +1,6 @@
 // Matrix product, bias add, the fused dense layer and transpose. Products go through
 // detail::gemm (ho2/ad/gemm.hpp), which writes into the node's buffers directly.
+#include "elu_gradient.hpp"
 #include "ho2/ad/gemm.hpp"
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"
@@ -68,16 +69,11 @@ void linear_backward(BasicTape<T>& tape, int id) {
   bias_backward(tape, n.inputs[2], n.grad);
 }
 
-// y = elu(x W + b) keeps only y: elu'(v) is 1 for v > 0 and exp(v) = y + 1 otherwise,
-// so the gradient at the pre-activation is g * (min(y, 0) + 1) (aux: that matrix).
+// y = elu(x W + b) keeps only y: aux gets the gradient at the pre-activation.
 template <class T>
 void linear_elu_backward(BasicTape<T>& tape, int id) {
   TapeNode<T>& n = tape.node(id);
-  n.aux.resize(n.grad.rows(), n.grad.cols());
-  parallel_rows(n.grad.rows(), n.grad.cols(), [&](Eigen::Index s, Eigen::Index c) {
-    n.aux.middleRows(s, c).array() =
-        n.grad.middleRows(s, c).array() * (n.value.middleRows(s, c).array().min(T(0)) + T(1));
-  });
+  detail::elu_input_gradient(n, n.aux);
   product_backward(tape, n, n.aux);
   bias_backward(tape, n.inputs[2], n.aux);
 }
