@@ -39,6 +39,10 @@
   </default>
   <worldbody>
     <geom name="floor" type="plane" size="3 3 0.1" contype="0" conaffinity="2" rgba="0.8 0.9 0.8 1"/>
+    <!-- Two views of the arm, cup and ball for pixel observations (HO2 paper, B.2: two
+         64x64 RGB cameras): from the front and from the side. -->
+    <camera name="front" pos="0.9 -1.6 1.1" xyaxes="1 0 0 0 0 1"/>
+    <camera name="side" pos="2.5 0 1.1" xyaxes="0 1 0 0 0 1"/>
     <geom name="pedestal" type="cylinder" fromto="0 0 0 0 0 0.9" size="0.12" contype="0" conaffinity="2"/>
     <geom name="arm_base" type="cylinder" fromto="0 0 0.9 0 0 1.0" size="0.09" contype="0" conaffinity="2"/>
     <body name="link1" pos="0 0 1.0">

@@ -41,6 +41,11 @@
 
   <worldbody>
     <light pos="0 0 1.5" dir="0 0 -1" directional="true"/>
+    <!-- Three views of the basket for pixel observations (HO2 paper, B.2: three
+         64x64 RGB cameras): from the front, from the left and from above. -->
+    <camera name="front" pos="0 -0.45 0.35" xyaxes="1 0 0 0 0.6 0.8"/>
+    <camera name="left" pos="-0.45 0 0.35" xyaxes="0 -1 0 0.6 0 0.8"/>
+    <camera name="top" pos="0 0 0.6" xyaxes="1 0 0 0 1 0"/>
     <!-- A plane, not a box: MuJoCo 2.2's box-box test returns spurious deep contacts
          between a large table box and a yawed cube. -->
     <geom name="table" type="plane" size="0.5 0.5 0.01" rgba="0.8 0.8 0.8 1" friction="0.6 0.005 0.0001"/>
