@@ -1,5 +1,7 @@
 #include "run_normalization.hpp"
 
+#include <utility>
+
 #include "ho2/ad/serialization.hpp"
 #include "ho2/errors.hpp"
 
@@ -21,10 +23,15 @@ RunNormalization::RunNormalization(const Settings& runner, int observation_size)
   if (runner.get_bool("normalize_observations")) statistics_ = std::make_unique<ObservationStatistics>(size_);
 }
 
+void RunNormalization::set_policy_moments(ObservationMoments moments) {
+  policy_moments_ = std::move(moments);
+  policy_scaling_ = policy_moments_.scaling(clip_);
+}
+
 void RunNormalization::normalize_batch(Matrix& observations) {
   if (!statistics_) return;
-  policy_moments_ = statistics_->moments();
-  policy_moments_.scaling(clip_).apply_rows(observations);
+  set_policy_moments(statistics_->moments());
+  policy_scaling_.apply_rows(observations);
 }
 
 void RunNormalization::save(CheckpointState& state) const {
@@ -36,7 +43,7 @@ void RunNormalization::save(CheckpointState& state) const {
 void RunNormalization::restore(const CheckpointState& state) {
   if (!statistics_ || state.observation_moments.empty()) return;
   statistics_->restore(load_moments(state.observation_moments, size_, "observation statistics"));
-  policy_moments_ = load_moments(state.policy_observation_moments, size_, "policy's observation statistics");
+  set_policy_moments(load_moments(state.policy_observation_moments, size_, "policy's observation statistics"));
 }
 
 void RunNormalization::adopt(const TransferResult& transfer) {
@@ -49,7 +56,7 @@ void RunNormalization::adopt(const TransferResult& transfer) {
                         ": the transferred parameters would see observations scaled otherwise");
   if (!statistics_) return;
   try {
-    policy_moments_ = ObservationMoments::load(transfer.policy_observation_moments, size_);
+    set_policy_moments(ObservationMoments::load(transfer.policy_observation_moments, size_));
   } catch (const SerializationError& e) {
     throw TransferError("transfer.from: " + transfer.checkpoint.string() + ": " + e.what());
   }

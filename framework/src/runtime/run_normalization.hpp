@@ -21,7 +21,7 @@ class RunNormalization {
   // The learner: normalises a batch's observations with the statistics as of now.
   void normalize_batch(Matrix& observations);
   // The scaling of the learner's latest batch: publish it with the policy.
-  ObservationScaling policy_scaling() const { return policy_moments_.scaling(clip_); }
+  const ObservationScaling& policy_scaling() const { return policy_scaling_; }
 
   void save(CheckpointState& state) const;
   // Throws CheckpointError when the checkpoint's statistics do not fit.
@@ -35,7 +35,11 @@ class RunNormalization {
   std::unique_ptr<ObservationStatistics> statistics_;
   int size_;
   float clip_;
+  // Set together (set_policy_moments): the scaling is derived once per learner step.
   ObservationMoments policy_moments_;
+  ObservationScaling policy_scaling_;
+
+  void set_policy_moments(ObservationMoments moments);
 };
 
 // The scaling stored with a checkpoint's policy (identity when it has none);
