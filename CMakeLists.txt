@@ -29,6 +29,7 @@ include(Ho2Testing)
 # Before any folder adds tests: plugin folders register theirs too.
 if(HO2_BUILD_TESTS)
   enable_testing()
+  ho2_tests_use_build_tmpdir()
 endif()
 
 add_subdirectory(framework)

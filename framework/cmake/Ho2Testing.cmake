@@ -27,3 +27,14 @@ function(ho2_add_test)
     set_tests_properties(${ARG_NAME} PROPERTIES ${props})
   endif()
 endfunction()
+
+# Every test's TMPDIR (which std::filesystem::temp_directory_path and mktemp follow)
+# is a folder of this build tree, so two builds' suites (native and portable, or a
+# sanitizer build) can run at once without sharing scratch files. ctest reads the
+# include file before it starts a test, and tests inherit its environment.
+function(ho2_tests_use_build_tmpdir)
+  set(tmpdir ${PROJECT_BINARY_DIR}/test-tmp)
+  set(script ${PROJECT_BINARY_DIR}/ho2_test_environment.cmake)
+  file(WRITE ${script} "file(MAKE_DIRECTORY \"${tmpdir}\")\nset(ENV{TMPDIR} \"${tmpdir}\")\n")
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+endfunction()

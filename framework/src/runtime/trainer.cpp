@@ -554,10 +554,13 @@ class Run {
         if (!run_or_fail([&] { step_actor(i, step + 1); })) return;
       }
       actor_locks_[i]->let_main_thread_in();
-      // Learning starts at the step the replay first holds min_replay transitions.
+      // Learning starts at the step the replay first holds min_replay transitions:
+      // the steps all actors have claimed by then, not this actor's own step, which
+      // other actors may have passed while their episodes filled the replay.
       std::int64_t not_started = -1;
       if (learn_start_atomic_.load() < 0 && replay_.transitions() >= min_replay)
-        learn_start_atomic_.compare_exchange_strong(not_started, learning_start_for(step + 1));
+        learn_start_atomic_.compare_exchange_strong(not_started,
+                                                    learning_start_for(std::min(claimed_steps_.load(), budget)));
     }
   }
   void learner_loop(std::int64_t budget) {
