@@ -12,7 +12,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libboost-filesystem-dev
           libtomlplusplus-dev nlohmann-json3-dev libcli11-dev doctest-dev libmujoco-dev libbullet-dev
-          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri liblodepng-dev)
+          libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri liblodepng-dev openmpi-bin libopenmpi-dev)
 BUILD_DIR=${HO2_BUILD_DIR:-build}
 JOBS=${HO2_JOBS:-$(nproc)}
 SANITIZE=""

@@ -5,6 +5,12 @@
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/ho2/version.hpp @ONLY)
 
 file(GLOB_RECURSE framework_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# Distributed runs: the MPI transport, or the file that says the build has none.
+if(HO2_MPI)
+  list(FILTER framework_sources EXCLUDE REGEX "/distributed/without_mpi\\.cpp$")
+else()
+  list(FILTER framework_sources EXCLUDE REGEX "/distributed/mpi/")
+endif()
 add_library(ho2_framework SHARED ${framework_sources})
 add_library(ho2::framework ALIAS ho2_framework)
 # The AVX2 kernel set (src/ad/gemm_kernels.hpp) stays AVX2 in a -march=native build on
@@ -25,7 +31,7 @@ target_compile_features(ho2_framework PUBLIC cxx_std_20)
 target_compile_definitions(ho2_framework PUBLIC BOOST_DLL_USE_STD_FS EIGEN_DONT_PARALLELIZE)
 target_link_libraries(ho2_framework
   PUBLIC Eigen3::Eigen Boost::headers OpenMP::OpenMP_CXX Threads::Threads ${CMAKE_DL_LIBS}
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json $<$<BOOL:${HO2_MPI}>:MPI::MPI_CXX>)
 # Where discovery looks after [plugins] paths and HO2_PLUGIN_PATH: the build's
 # plugin folder when libho2.so runs from the build tree, else <libdir>/ho2/plugins.
 target_compile_definitions(ho2_framework PRIVATE

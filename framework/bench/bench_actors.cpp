@@ -211,8 +211,9 @@ Rate policy_loop_rate(const ho2::Experiment& experiment, double seconds) {
 // CPU rate is steps over the actor threads' CPU time summed.
 Rate actor_rate(const ho2::Experiment& experiment, int threads, double seconds) {
   ho2::ReplayBuffer replay(experiment.env(), 200000);
+  ho2::ReplayIntake intake(replay, nullptr);
   std::vector<std::unique_ptr<ho2::Actor>> actors;
-  for (int i = 0; i < threads; ++i) actors.push_back(std::make_unique<ho2::Actor>(experiment, i, replay));
+  for (int i = 0; i < threads; ++i) actors.push_back(std::make_unique<ho2::Actor>(experiment, i, intake));
   std::atomic<bool> stop{false};
   std::vector<std::int64_t> steps(static_cast<std::size_t>(threads), 0);
   std::vector<double> cpu(static_cast<std::size_t>(threads), 0);

@@ -8,6 +8,7 @@
 #include "ho2/errors.hpp"
 #include "ho2/experiment_config.hpp"
 #include "ho2/runtime/checkpoint.hpp"
+#include "ho2/runtime/distributed.hpp"
 #include "ho2/runtime/experiment.hpp"
 #include "ho2/runtime/metrics_log.hpp"
 #include "ho2/runtime/trainer.hpp"
@@ -37,14 +38,69 @@ std::vector<std::string> task_names(const ExperimentConfig& config) { return Exp
 
 }  // namespace
 
+namespace {
+
+struct TrainOptions {
+  std::string config;
+  std::string out;
+  std::string resume;
+  std::vector<std::string> overrides;
+};
+
+// The experiment every rank reads first: it says whether the run is distributed.
+// A resumed run's is the config.toml its run folder holds.
+ExperimentConfig deciding_experiment(const TrainOptions& o) {
+  if (o.resume.empty()) return load_experiment(o.config, o.overrides);
+  const std::filesystem::path file = std::filesystem::path(o.resume) / "config.toml";
+  if (!std::filesystem::exists(file)) throw CheckpointError(o.resume + " is no run folder (it has no config.toml)");
+  return load_experiment(file, o.overrides);
+}
+
+// What `ho2 train` runs: the experiment (the checkpoint's, on --resume), its folder.
+DistributedRun prepare_run(const TrainOptions& o, const ExperimentConfig& deciding) {
+  DistributedRun run;
+  if (!o.resume.empty()) {
+    run.run_dir = o.resume;
+    const auto file = latest_checkpoint(run.run_dir);
+    if (!file) throw CheckpointError(run.run_dir.string() + " has no checkpoint to resume from");
+    run.resume = read_checkpoint(*file);
+    run.config = load_experiment_text(run.resume->config_toml, run.run_dir / "config.toml", o.overrides);
+    std::cout << "resuming " << run.run_dir.string() << " from " << file->filename().string() << "\n";
+  } else {
+    run.config = deciding;
+    run.run_dir = o.out.empty() ? std::filesystem::path(deciding.experiment.get_string("output")) /
+                                      (deciding.experiment.get_string("name") + "-" + timestamp())
+                                : std::filesystem::path(o.out);
+  }
+  std::cout << "run folder: " << run.run_dir.string() << "\n";
+  return run;
+}
+
+void print_summary(const TrainSummary& summary, const DistributedRun& run) {
+  std::cout << (summary.interrupted ? "stopped" : "finished") << " after " << summary.env_steps << " env steps, "
+            << summary.learner_steps << " learner steps, " << format_duration(summary.wall_s) << "\n";
+  if (summary.last_eval) print_eval(*summary.last_eval, task_names(run.config));
+  std::cout << "checkpoint: " << summary.last_checkpoint.string() << "\n"
+            << "metrics:    " << (run.run_dir / "metrics.csv").string() << "\n"
+            << "plot:       " << (run.run_dir / "learning_curves.svg").string() << "\n";
+}
+
+// runner.distributed = "mpi" under mpirun/srun: rank 0 trains, the others act.
+int train_on_ranks(const TrainOptions& o, const ExperimentConfig& deciding) {
+  DistributedRun run;
+  const RankOutcome outcome = train_distributed(deciding, [&] {
+    run = prepare_run(o, deciding);
+    return run;
+  });
+  if (!outcome.summary) return outcome.exit_code;
+  print_summary(*outcome.summary, run);
+  return kOk;
+}
+
+}  // namespace
+
 void add_train_command(CLI::App& app, Action& action) {
-  struct Options {
-    std::string config;
-    std::string out;
-    std::string resume;
-    std::vector<std::string> overrides;
-  };
-  auto opts = std::make_shared<Options>();
+  auto opts = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand("train", "Train the experiment a TOML file composes");
   cmd->add_option("config", opts->config, "experiment TOML file");
   cmd->add_option("--out", opts->out, "run folder (default <output>/<name>-<timestamp>)");
@@ -54,32 +110,17 @@ void add_train_command(CLI::App& app, Action& action) {
     action = [opts] {
       if (opts->config.empty() == opts->resume.empty())
         throw ConfigError({{"ho2 train", 0, 0, "", "give either CONFIG or --resume RUN"}});
-      std::optional<CheckpointState> resume;
-      std::filesystem::path run_dir;
-      ExperimentConfig config;
-      if (!opts->resume.empty()) {
-        run_dir = opts->resume;
-        const auto file = latest_checkpoint(run_dir);
-        if (!file) throw CheckpointError(run_dir.string() + " has no checkpoint to resume from");
-        resume = read_checkpoint(*file);
-        config = load_experiment_text(resume->config_toml, run_dir / "config.toml", opts->overrides);
-        std::cout << "resuming " << run_dir.string() << " from " << file->filename().string() << "\n";
-      } else {
-        config = load_experiment(opts->config, opts->overrides);
-        run_dir = opts->out.empty() ? std::filesystem::path(config.experiment.get_string("output")) /
-                                          (config.experiment.get_string("name") + "-" + timestamp())
-                                    : std::filesystem::path(opts->out);
-      }
       std::signal(SIGINT, on_signal);
       std::signal(SIGTERM, on_signal);
-      std::cout << "run folder: " << run_dir.string() << "\n";
-      const TrainSummary summary = train(config, run_dir, resume);
-      std::cout << (summary.interrupted ? "stopped" : "finished") << " after " << summary.env_steps << " env steps, "
-                << summary.learner_steps << " learner steps, " << format_duration(summary.wall_s) << "\n";
-      if (summary.last_eval) print_eval(*summary.last_eval, task_names(config));
-      std::cout << "checkpoint: " << summary.last_checkpoint.string() << "\n"
-                << "metrics:    " << (run_dir / "metrics.csv").string() << "\n"
-                << "plot:       " << (run_dir / "learning_curves.svg").string() << "\n";
+      const ExperimentConfig deciding = deciding_experiment(*opts);
+      if (deciding.runner.get_string("distributed") == "mpi") return train_on_ranks(*opts, deciding);
+      if (const int ranks = launched_ranks(); ranks > 1)
+        throw ConfigError({deciding.diagnostic(
+            "runner.distributed", "this process is one of " + std::to_string(ranks) +
+                                      " an MPI launcher started, but the run is not distributed: set "
+                                      "runner.distributed = \"mpi\" (docs/distributed.md), or start one process")});
+      const DistributedRun run = prepare_run(*opts, deciding);
+      print_summary(train(run.config, run.run_dir, run.resume), run);
       return kOk;
     };
   });

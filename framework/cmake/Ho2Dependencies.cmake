@@ -34,6 +34,16 @@ ho2_require(OpenMP_CXX_FOUND "OpenMP for C++ (libgomp)" libgomp1)
 
 find_package(Threads REQUIRED)
 
+# Distributed runs (runner.distributed = "mpi", docs/distributed.md): any MPI with the
+# MPI-3 matched probe; Debian's is Open MPI 4.1. HO2_MPI=OFF builds without it.
+option(HO2_MPI "build distributed training over MPI" ON)
+if(HO2_MPI AND NOT HO2_PACKAGE_CONSUMER)
+  # The C API from C++ (the project enables no C compiler), without the removed C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI 3.0 QUIET COMPONENTS CXX)
+  ho2_require(MPI_CXX_FOUND "MPI (distributed training; HO2_MPI=OFF builds without it)" "libopenmpi-dev openmpi-bin")
+endif()
+
 # Needed by the project's own programs, tests and physics plugins (not by an
 # out-of-tree plugin built against the installed package).
 if(NOT HO2_PACKAGE_CONSUMER)

@@ -107,6 +107,14 @@ class WriteError : public Error {
   using Error::Error;
 };
 
+// A message between the ranks of a distributed run (docs/distributed.md) that is not
+// one: a foreign or wrong-version header, a length other than its header says, a
+// failed checksum, or contents that do not fit the experiment. Nothing of it is used.
+class MessageError : public Error {
+ public:
+  using Error::Error;
+};
+
 // A feature whose machinery is not part of this build (the message says what it
 // requires). Exit code 1.
 class Unavailable : public Error {

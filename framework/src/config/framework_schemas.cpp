@@ -17,7 +17,12 @@ constexpr SettingSpec kExperiment[] = {
 constexpr SettingSpec kRunner[] = {
     {"mode", SettingType::String, "\"async\"", 0, 0,
      "async: actor threads and a learner thread (fast); sync: one thread interleaved, bit-reproducible", "async|sync"},
-    {"actors", SettingType::Int, "1", 1, 256, "actor threads, each with its own simulator", nullptr},
+    {"actors", SettingType::Int, "1", 1, 256,
+     "actor threads, each with its own simulator (distributed: on every actor rank)", nullptr},
+    {"distributed", SettingType::String, "\"none\"", 0, 0,
+     "none: one process; mpi: launched by mpirun/srun, rank 0 learns, the other ranks run the actors "
+     "(docs/distributed.md)",
+     "none|mpi"},
     {"env_steps", SettingType::Int, "100000", 1, 1e12, "environment steps to train for", nullptr},
     {"learner_steps_per_env_step", SettingType::Float, "0.125", 0, 1000,
      "learner steps per environment step (the replay ratio)", nullptr},

@@ -2,15 +2,14 @@
 
 #include "faults.hpp"
 #include "ho2/runtime/experiment.hpp"
-#include "ho2/runtime/observation_normalizer.hpp"
 #include "ho2/sim/action.hpp"
 
 namespace ho2 {
 
-Actor::Actor(const Experiment& experiment, int index, ReplayBuffer& replay, ObservationStatistics* statistics)
+Actor::Actor(const Experiment& experiment, int index, EpisodeSink& sink)
     : index_(index), num_tasks_(experiment.env().num_tasks()),
       task_schedule_(experiment.config().runner.get_string("task_schedule")),
-      simulator_plugin_(experiment.config().simulator.plugin), replay_(replay), statistics_(statistics), sim_(experiment.make_simulator()),
+      simulator_plugin_(experiment.config().simulator.plugin), sink_(sink), sim_(experiment.make_simulator()),
       policy_(experiment), rng_(Rng(experiment.seed()).split(1000 + index)) {
   const EnvSpec& env = experiment.env();
   episode_.observation_size = env.observation_size;
@@ -78,8 +77,7 @@ void Actor::step() {
 }
 
 void Actor::end_episode() {
-  replay_.append(episode_);
-  if (statistics_) statistics_->record(episode_.observations);
+  sink_.deliver(episode_);
   ++stats_.episodes;
   stats_.return_sum += episode_return_;
   stats_.success_sum += episode_success_ ? 1.0 : 0.0;

@@ -6,91 +6,15 @@
 
 #include "ho2/errors.hpp"
 #include "ho2/runtime/atomic_file.hpp"
+#include "byte_codec.hpp"
 
 namespace ho2 {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'O', '2', 'C', 'K', 'P', 'T', '\0'};
 
-std::uint64_t fnv1a(std::string_view data) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : data) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-class Writer {
- public:
-  template <class T>
-  void pod(const T& v) {
-    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void bytes(const std::string& s) {
-    pod(static_cast<std::uint64_t>(s.size()));
-    out_ += s;
-  }
-  std::string& str() { return out_; }
-
- private:
-  std::string out_;
-};
-
-// Counters no run reaches (2^53: exact in a double, far from overflowing when the
-// runtime adds to them); a corrupt checkpoint that passes its checksum fails here.
-constexpr std::int64_t kMaxCounter = std::int64_t(1) << 53;
-
-class Reader {
- public:
-  Reader(std::string_view data, const std::string& file) : data_(data), file_(file) {}
-  template <class T>
-  T pod() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, data_.data() + pos_, sizeof v);
-    pos_ += sizeof v;
-    return v;
-  }
-  std::string bytes() {
-    const auto n = pod<std::uint64_t>();
-    need(n);
-    std::string s(data_.substr(pos_, n));
-    pos_ += n;
-    return s;
-  }
-  // A count of records of at least `record_bytes` each, checked against the bytes
-  // left before anything is allocated for them.
-  std::size_t count(std::size_t record_bytes, const char* what) {
-    const auto n = pod<std::uint64_t>();
-    if (n > (data_.size() - pos_) / record_bytes)
-      throw CheckpointError(file_ + ": checkpoint is corrupt (" + std::to_string(n) + " " + what +
-                            " do not fit in the bytes left)");
-    return static_cast<std::size_t>(n);
-  }
-  // A non-negative counter below kMaxCounter.
-  std::int64_t counter(const char* what) {
-    const auto v = pod<std::int64_t>();
-    if (v < 0 || v > kMaxCounter)
-      throw CheckpointError(file_ + ": checkpoint is corrupt (" + what + " = " + std::to_string(v) + ")");
-    return v;
-  }
-  std::array<std::uint64_t, 4> rng_state(const char* what) {
-    const auto state = pod<std::array<std::uint64_t, 4>>();
-    if (state == std::array<std::uint64_t, 4>{})
-      throw CheckpointError(file_ + ": checkpoint is corrupt (all-zero random state of the " + what + ")");
-    return state;
-  }
-  bool done() const { return pos_ == data_.size(); }
-
- private:
-  void need(std::uint64_t n) const {
-    if (n > data_.size() - pos_) throw CheckpointError(file_ + ": checkpoint payload ends early");
-  }
-  std::string_view data_;
-  std::string file_;
-  std::size_t pos_ = 0;
-};
+using Writer = ByteWriter;
+using Reader = ByteReader<CheckpointError>;
 
 std::vector<EvalResult> read_evaluations(Reader& r, const std::string& name) {
   std::vector<EvalResult> evaluations(r.count(2 * sizeof(std::uint64_t), "evaluations"));
@@ -174,7 +98,7 @@ CheckpointState read_checkpoint(const std::filesystem::path& path) {
 }
 
 CheckpointState parse_checkpoint(std::string_view data, const std::string& name) {
-  Reader header(data, name);
+  Reader header(data, name, "checkpoint");
   char magic[sizeof kMagic];
   for (char& c : magic) {
     if (data.size() < sizeof kMagic) throw CheckpointError(name + ": not an ho2 checkpoint (file too short)");
@@ -196,7 +120,7 @@ CheckpointState parse_checkpoint(std::string_view data, const std::string& name)
   std::memcpy(&stored, data.data() + offset + size, sizeof stored);
   if (stored != fnv1a(payload)) throw CheckpointError(name + ": checkpoint is corrupt (checksum mismatch)");
 
-  Reader r(payload, name);
+  Reader r(payload, name, "checkpoint");
   CheckpointState s;
   s.config_toml = r.bytes();
   s.env_steps = r.counter("env_steps");

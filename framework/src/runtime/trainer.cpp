@@ -15,12 +15,14 @@
 #include <thread>
 
 #include "faults.hpp"
+#include "remote_actors.hpp"
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/ad/serialization.hpp"
 #include "ho2/errors.hpp"
 #include "ho2/plugin_loader.hpp"
 #include "ho2/runtime/actor.hpp"
 #include "ho2/runtime/atomic_file.hpp"
+#include "ho2/runtime/episode_sink.hpp"
 #include "ho2/runtime/experiment.hpp"
 #include "ho2/runtime/learning_curve_plot.hpp"
 #include "ho2/runtime/metrics_log.hpp"
@@ -53,18 +55,38 @@ void load_params(ParameterSet& p, const std::string& blob, const char* what) {
 
 using Clock = std::chrono::steady_clock;
 
+// Once learning runs, actors wait while the environment is more than this many
+// learner steps ahead of the learner_steps_per_env_step ratio (as Acme's
+// SampleToInsertRatio), so a fast simulator cannot flood the replay with data the
+// learner never fits.
+constexpr double kRatioSlack = 100;
+
+// The setting that asks for remote actors must come with them, and they run async.
+void check_distribution(const ExperimentConfig& config, bool remote) {
+  const bool wanted = config.runner.get_string("distributed") == "mpi";
+  if (wanted && !remote)
+    throw ConfigError({config.diagnostic("runner.distributed",
+                                         "\"mpi\" needs an MPI launch of 2 or more ranks, e.g. `mpirun -n 3 ho2 train "
+                                         "CONFIG` (docs/distributed.md); remove the setting to train in one process")});
+  if (remote && config.runner.get_string("mode") == "sync")
+    throw ConfigError({config.diagnostic("runner.mode", "a distributed run is async: set runner.mode = \"async\"")});
+}
+
 // Everything one run owns, in the order it is built.
-class Run {
+class Run final : private LearnerEndpoint {
  public:
-  Run(const ExperimentConfig& config, const std::filesystem::path& dir, const std::optional<CheckpointState>& resume)
+  Run(const ExperimentConfig& config, const std::filesystem::path& dir, const std::optional<CheckpointState>& resume,
+      RemoteActors* remote)
       : experiment_(config), dir_(dir), runner_(experiment_.config().runner), env_(experiment_.env()),
         replay_(env_, runner_.get_int("replay_capacity")), normalization_(runner_, env_.observation_size),
+        intake_(replay_, normalization_.statistics()), remote_(remote),
         policy_(experiment_.make_policy()),
         target_policy_(experiment_.make_policy()), published_(experiment_.make_policy()),
         inference_(experiment_.make_inference()),
         evaluator_(experiment_, static_cast<int>(runner_.get_int("eval_episodes")),
                    runner_.get_string("eval_action") == "mean"),
         learner_rng_(Rng(experiment_.seed()).split(0x1ea7)) {
+    check_distribution(config, remote_ != nullptr);
     set_num_threads(static_cast<int>(runner_.get_int("learner_threads")));
     // [transfer]: before the optimizer and the target policy see the parameters.
     const TransferResult t = apply_transfer(experiment_.config().transfer, policy_->parameters(), resume.has_value());
@@ -76,9 +98,10 @@ class Run {
     optimizer_ = experiment_.make_optimizer(experiment_.optimizer_context(*policy_, *target_policy_, *inference_));
     optimizer_metrics_ = optimizer_->metric_info();
     const std::vector<std::string> csv_columns = columns();  // before anything is written: throws on a clash
-    const int actors = static_cast<int>(runner_.get_int("actors"));
+    // A distributed run's actors live on the other ranks (runner.actors on each).
+    const int actors = remote_ ? 0 : static_cast<int>(runner_.get_int("actors"));
     for (int i = 0; i < actors; ++i) {
-      actors_.push_back(std::make_unique<Actor>(experiment_, i, replay_, normalization_.statistics()));
+      actors_.push_back(std::make_unique<Actor>(experiment_, i, intake_));
       actor_locks_.push_back(std::make_unique<ActorLock>());
     }
     if (resume) restore(*resume);
@@ -171,6 +194,7 @@ class Run {
       c.push_back("eval_return_" + t);
       c.push_back("eval_success_" + t);
     }
+    if (remote_) c.insert(c.end(), {"actor_ranks", "received_bytes_per_s", "policy_staleness_mean"});
     const std::size_t runtime_columns = c.size();
     for (const MetricInfo& m : optimizer_metrics_) {
       if (const auto at = std::find(c.begin(), c.end(), m.name); at != c.end()) {
@@ -234,6 +258,7 @@ class Run {
     std::lock_guard lock(publish_mutex_);
     published_->parameters().copy_from(policy_->parameters());
     published_scaling_ = normalization_.policy_scaling();
+    published_version_ = learner_steps_;
   }
 
   // ---- actors ----
@@ -255,14 +280,19 @@ class Run {
   void drain_actor_stats() {
     for (std::size_t i = 0; i < actors_.size(); ++i) {
       const auto lock = actor_locks_[i]->take();
-      const ActorStats s = actors_[i]->take_stats();
-      row_stats_.steps += s.steps;
-      row_stats_.episodes += s.episodes;
-      row_stats_.option_changes += s.option_changes;
-      row_stats_.blowups += s.blowups;
-      row_stats_.return_sum += s.return_sum;
-      row_stats_.success_sum += s.success_sum;
+      add_stats(row_stats_, actors_[i]->take_stats());
     }
+    std::lock_guard lock(stats_mutex_);
+    add_stats(row_stats_, remote_row_.stats);
+    remote_row_.stats = ActorStats{};
+  }
+  static void add_stats(ActorStats& to, const ActorStats& s) {
+    to.steps += s.steps;
+    to.episodes += s.episodes;
+    to.option_changes += s.option_changes;
+    to.blowups += s.blowups;
+    to.return_sum += s.return_sum;
+    to.success_sum += s.success_sum;
   }
 
   // ---- periodic work ----
@@ -313,6 +343,7 @@ class Run {
       row["switch_rate"] = static_cast<double>(row_stats_.option_changes) / static_cast<double>(row_stats_.steps);
     row["blowups"] = static_cast<double>(blowups_);
     row["replay_transitions"] = static_cast<double>(replay_.transitions());
+    if (remote_) add_distributed_columns(row, dt);
     if (pending_eval_) {
       const EvalResult& e = evaluations_.back();
       row["eval_return_mean"] = e.mean_return();
@@ -338,6 +369,14 @@ class Run {
     last_row_time_ = now;
     last_row_env_ = env_steps_;
     last_row_learner_ = learner_steps_;
+  }
+  // The transport's share of a row: its ranks, what they sent, how old their policy was.
+  void add_distributed_columns(std::map<std::string, double>& row, double dt) {
+    std::lock_guard lock(stats_mutex_);
+    row["actor_ranks"] = remote_->ranks();
+    row["received_bytes_per_s"] = static_cast<double>(remote_row_.bytes) / dt;
+    if (remote_row_.steps > 0) row["policy_staleness_mean"] = remote_row_.staleness_sum / static_cast<double>(remote_row_.steps);
+    remote_row_ = RemoteRow{};
   }
   void show_progress(const std::map<std::string, double>& row) {
     const std::int64_t budget = runner_.get_int("env_steps");
@@ -506,6 +545,7 @@ class Run {
       for (std::size_t i = 0; i < actors_.size(); ++i)
         threads.spawn([this, i, budget] { run_or_fail([&] { actor_loop(i, budget); }); });
       threads.spawn([this, budget] { run_or_fail([&] { learner_loop(budget); }); });
+      const RemoteSession remote(remote_, *this);
       while (!failure_.raised()) {
         env_steps_ = std::min(claimed_steps_.load(), budget);
         learn_start_ = learn_start_atomic_.load();  // for checkpoints
@@ -532,17 +572,12 @@ class Run {
     }
   }
   void actor_loop(std::size_t i, std::int64_t budget) {
-    constexpr double kSlack = 100;
-    const std::int64_t min_replay = runner_.get_int("min_replay");
     const double ratio = runner_.get_float("learner_steps_per_env_step");
     std::int64_t since_refresh = 0;
     while (!threads_done_.load(std::memory_order_relaxed)) {
-      // Rate limit (as Acme's SampleToInsertRatio): once learning runs, an actor
-      // waits while the environment is more than `kSlack` learner steps ahead of
-      // the learner_steps_per_env_step ratio, so a fast simulator cannot flood
-      // the replay with data the learner never fits.
       if (const std::int64_t start = learn_start_atomic_.load(); start >= 0 && ratio > 0 &&
-          static_cast<double>(claimed_steps_.load() - start) * ratio > static_cast<double>(learner_steps_.load()) + kSlack) {
+          static_cast<double>(claimed_steps_.load() - start) * ratio >
+              static_cast<double>(learner_steps_.load()) + kRatioSlack) {
         std::this_thread::sleep_for(std::chrono::microseconds(100));
         continue;
       }
@@ -554,14 +589,78 @@ class Run {
         if (!run_or_fail([&] { step_actor(i, step + 1); })) return;
       }
       actor_locks_[i]->let_main_thread_in();
-      // Learning starts at the step the replay first holds min_replay transitions:
-      // the steps all actors have claimed by then, not this actor's own step, which
-      // other actors may have passed while their episodes filled the replay.
-      std::int64_t not_started = -1;
-      if (learn_start_atomic_.load() < 0 && replay_.transitions() >= min_replay)
-        learn_start_atomic_.compare_exchange_strong(not_started,
-                                                    learning_start_for(std::min(claimed_steps_.load(), budget)));
+      start_learning_when_filled();
     }
+  }
+  // Learning starts at the step the replay first holds min_replay transitions: the
+  // steps all actors have claimed by then, not the calling actor's own step, which
+  // other actors may have passed while their episodes filled the replay.
+  void start_learning_when_filled() {
+    std::int64_t not_started = -1;
+    if (learn_start_atomic_.load() < 0 && replay_.transitions() >= runner_.get_int("min_replay"))
+      learn_start_atomic_.compare_exchange_strong(
+          not_started, learning_start_for(std::min(claimed_steps_.load(), runner_.get_int("env_steps"))));
+  }
+
+  // ---- remote actors (LearnerEndpoint), called from the transport's thread ----
+  // Starts the transport with the async threads and stops it on every way out.
+  class RemoteSession {
+   public:
+    RemoteSession(RemoteActors* remote, LearnerEndpoint& learner) : remote_(remote) {
+      if (remote_) remote_->start(learner);
+    }
+    ~RemoteSession() {
+      if (remote_) remote_->stop();
+    }
+    RemoteSession(const RemoteSession&) = delete;
+    RemoteSession& operator=(const RemoteSession&) = delete;
+
+   private:
+    RemoteActors* remote_;
+  };
+  const EnvSpec& env() const override { return env_; }
+  void deliver(const Episode& episode, std::size_t message_bytes) override {
+    intake_.deliver(episode);
+    {
+      std::lock_guard lock(stats_mutex_);
+      remote_row_.bytes += message_bytes;
+    }
+    start_learning_when_filled();
+  }
+  void report(const ActorReport& r, std::size_t message_bytes) override {
+    {
+      std::lock_guard lock(stats_mutex_);
+      add_stats(remote_row_.stats, r.stats);
+      remote_row_.bytes += message_bytes;
+      remote_row_.steps += r.steps;
+      // Each step's staleness: the learner steps since the version it acted with.
+      remote_row_.staleness_sum += static_cast<double>(r.steps) * static_cast<double>(learner_steps_.load()) - r.version_sum;
+    }
+    claimed_steps_ += r.steps;
+  }
+  std::int64_t steps_allowed() const override {
+    const std::int64_t budget = runner_.get_int("env_steps");
+    const double ratio = runner_.get_float("learner_steps_per_env_step");
+    const std::int64_t start = learn_start_atomic_.load();
+    if (start < 0 || ratio <= 0) return budget;
+    const double ahead = (static_cast<double>(learner_steps_.load()) + kRatioSlack) / ratio;
+    return std::min<std::int64_t>(budget, start + static_cast<std::int64_t>(std::floor(ahead)));
+  }
+  std::int64_t published_version() const override {
+    std::lock_guard lock(publish_mutex_);
+    return published_version_;
+  }
+  ParamsMessage published_params() const override {
+    std::lock_guard lock(publish_mutex_);
+    return {published_version_, published_scaling_, save_params(published_->parameters())};
+  }
+  void fail(const std::string& message) override {
+    try {
+      throw PluginFault(message + "; " + checkpoint_note());
+    } catch (...) {
+      failure_.capture_current();
+    }
+    threads_done_ = true;
   }
   void learner_loop(std::int64_t budget) {
     const double ratio = runner_.get_float("learner_steps_per_env_step");
@@ -589,8 +688,11 @@ class Run {
   const EnvSpec& env_;
   ReplayBuffer replay_;
   RunNormalization normalization_;
+  ReplayIntake intake_;
+  RemoteActors* remote_;  // a distributed run's actor ranks; null: the actors are threads here
   PluginPtr<PolicyHead> policy_, target_policy_, published_;
   ObservationScaling published_scaling_;  // the observation scaling published_ was trained with
+  std::int64_t published_version_ = 0;    // the learner steps published_ had seen
   PluginPtr<InferenceEngine> inference_;
   PluginPtr<Optimizer> optimizer_;
   std::vector<MetricInfo> optimizer_metrics_;  // its metric_info(): the last columns of metrics.csv
@@ -614,9 +716,17 @@ class Run {
   std::int64_t last_row_env_ = 0, last_row_learner_ = 0;
   Clock::time_point start_;
   ActorStats row_stats_;
+  // What remote actors sent since the last metrics row (under stats_mutex_).
+  struct RemoteRow {
+    ActorStats stats;
+    std::size_t bytes = 0;
+    std::int64_t steps = 0;
+    double staleness_sum = 0;
+  } remote_row_;
   std::map<std::string, double> metric_sums_;
   std::int64_t metric_count_ = 0;
-  std::mutex learner_mutex_, publish_mutex_, stats_mutex_;
+  std::mutex learner_mutex_, stats_mutex_;
+  mutable std::mutex publish_mutex_;
   FirstFailure failure_;  // async: the first exception of an actor or the learner thread
   // Last: its thread reads what the members above hold, and is joined first.
   std::unique_ptr<Watchdog> watchdog_;
@@ -625,11 +735,19 @@ class Run {
 }  // namespace
 
 void request_stop() { g_stop.store(true); }
+bool stop_requested() { return g_stop.load(); }
 
 TrainSummary train(const ExperimentConfig& config, const std::filesystem::path& run_dir,
                    const std::optional<CheckpointState>& resume) {
   g_stop.store(false);
-  Run run(config, run_dir, resume);
+  Run run(config, run_dir, resume, nullptr);
+  return run.run();
+}
+
+TrainSummary train_with_remote_actors(const ExperimentConfig& config, const std::filesystem::path& run_dir,
+                                      const std::optional<CheckpointState>& resume, RemoteActors& remote) {
+  g_stop.store(false);
+  Run run(config, run_dir, resume, &remote);
   return run.run();
 }
 

@@ -9,13 +9,13 @@
 #include "ho2/plugin_ptr.hpp"
 #include "ho2/rng.hpp"
 #include "ho2/runtime/acting_policy.hpp"
+#include "ho2/runtime/episode_sink.hpp"
 #include "ho2/runtime/replay.hpp"
 #include "ho2/simulator.hpp"
 
 namespace ho2 {
 
 class Experiment;
-class ObservationStatistics;
 
 // Counters an actor accumulates; the trainer drains them into metrics rows.
 struct ActorStats {
@@ -29,12 +29,12 @@ struct ActorStats {
 
 class Actor {
  public:
-  // `statistics`, when set, records the observations of every episode the actor
-  // sends to the replay (runner.normalize_observations).
-  Actor(const Experiment& experiment, int index, ReplayBuffer& replay, ObservationStatistics* statistics = nullptr);
+  // `index` numbers the actor among all of the run's actors (its seeds derive from
+  // it); its finished episodes go to `sink`.
+  Actor(const Experiment& experiment, int index, EpisodeSink& sink);
 
   // One environment step. At an episode boundary it first starts a new episode; a
-  // step that ends the episode sends it to the replay and leaves the actor at a
+  // step that ends the episode sends it to the sink and leaves the actor at a
   // boundary (so a trainer can drain all actors before a checkpoint). A non-finite
   // observation or reward ends the episode as a blow-up (that step never enters the
   // replay); a simulator that throws becomes a PluginFault naming it.
@@ -60,8 +60,7 @@ class Actor {
   int num_tasks_;
   std::string task_schedule_;
   std::string simulator_plugin_;  // its name, for faults
-  ReplayBuffer& replay_;
-  ObservationStatistics* statistics_;
+  EpisodeSink& sink_;
   PluginPtr<Simulator> sim_;
   ActingPolicy policy_;
   Rng rng_;

@@ -36,6 +36,9 @@ TrainSummary train(const ExperimentConfig& config, const std::filesystem::path& 
 // Asks a running train() to stop at the next step and write a final checkpoint
 // (what SIGINT and SIGTERM do). Safe to call from a signal handler.
 void request_stop();
+// True once request_stop() was called since the run began (an actor rank of a
+// distributed run stops stepping on it and waits for rank 0's stop).
+bool stop_requested();
 
 // Evaluates a checkpoint with the experiment it embeds (`ho2 eval`); `observer`
 // sees every step (`ho2 analyze`).

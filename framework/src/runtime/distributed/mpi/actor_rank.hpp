@@ -1,0 +1,62 @@
+#pragma once
+// An actor rank of a distributed run (docs/distributed.md): runner.actors actor
+// threads with their own simulators, acting with the newest parameters the learner
+// sent, taking env steps only against the credit it granted; the main thread moves
+// the messages. Its actors' seeds derive from their index over all ranks, and on a
+// resumed run also from the env step it resumes at, so no episode seed repeats.
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ho2/experiment_config.hpp"
+#include "ho2/runtime/actor.hpp"
+#include "ho2/runtime/actor_messages.hpp"
+#include "ho2/runtime/experiment.hpp"
+#include "mailbox.hpp"
+
+namespace ho2 {
+
+class ActorRank final : private EpisodeSink {
+ public:
+  ActorRank(const ExperimentConfig& config, const MpiSession& session, std::int64_t start_env_steps);
+  // Runs until rank 0 says stop; 0, or 1 when its actors failed.
+  int run();
+
+ private:
+  void deliver(const Episode& episode) override;  // from the actor threads
+  void actor_loop(std::size_t i);
+  bool claim_step();
+  void handle(const Frame& message);  // a grant or parameters
+  void load_params(const ParamsMessage& params);
+  void send_outbox();
+  void send_report();
+  void record_failure(const std::string& what);
+  std::string name() const;
+
+  Experiment experiment_;
+  const MpiSession& session_;
+  Mailbox mailbox_;
+  std::vector<std::unique_ptr<Actor>> actors_;
+  std::int64_t policy_refresh_;
+
+  // The learner's newest parameters as received (actors copy them under the mutex).
+  std::mutex params_mutex_;
+  PluginPtr<PolicyHead> params_;
+  ObservationScaling scaling_;
+  std::atomic<std::int64_t> version_{-1};
+
+  std::atomic<std::int64_t> granted_{0}, claimed_{0};
+  std::atomic<bool> threads_done_{false};
+
+  std::mutex outbox_mutex_;  // episodes to send, what was sent, the report being gathered
+  std::deque<std::string> outbox_;
+  Goodbye sent_;
+  ActorReport report_;
+  std::string failure_;  // the first failure of an actor thread
+};
+
+}  // namespace ho2
