@@ -5,14 +5,18 @@
 
 #include "../../byte_codec.hpp"
 #include "ho2/errors.hpp"
+#include "ho2/runtime/trainer.hpp"
 
 namespace ho2 {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 // How long the ranks have to say goodbye once told to stop (their steps in flight
-// finish first: a simulator step, an episode's last message).
+// finish first: a simulator step, an episode's last message). After a signal, less:
+// the launcher signals every rank, and a dead rank (whose death is what made mpirun
+// signal) never answers, while mpirun's own grace before SIGKILL runs.
 constexpr auto kGoodbyeDeadline = std::chrono::seconds(60);
+constexpr auto kGoodbyeDeadlineSignalled = std::chrono::seconds(5);
 
 }  // namespace
 
@@ -49,7 +53,7 @@ void LearnerHub::serve() {
       else if (!stop_sent_) {
         for (int r = 1; r < session_.size(); ++r) mailbox_.send(r, frame(MessageKind::Stop, {}));
         stop_sent_ = true;
-        deadline = Clock::now() + kGoodbyeDeadline;
+        deadline = Clock::now() + (stop_requested() ? kGoodbyeDeadlineSignalled : kGoodbyeDeadline);
       }
       mailbox_.progress();
     } catch (const std::exception& e) {
@@ -60,7 +64,7 @@ void LearnerHub::serve() {
   }
   for (int r = 1; r < session_.size(); ++r)
     if (!ranks_[static_cast<std::size_t>(r)].said_goodbye)
-      std::cerr << "\ndistributed: " << name(r) << " did not say goodbye within " << kGoodbyeDeadline.count() << " s\n";
+      std::cerr << "\ndistributed: " << name(r) << " did not say goodbye in time\n";
   mailbox_.flush(Clock::now() + std::chrono::seconds(10));
 }
 

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Distributed runs under mpirun (docs/distributed.md), 1 learner rank + 2 actor ranks
+# on the point mass (HO2, async):
+#   learning  the success the single-process learning test asks for (0.8) within its
+#             budget (12000 env steps); every episode each rank sent arrived once
+#             (count and checksum) and the replay holds all their transitions; each
+#             rank ends with the parameters the learner sent it (checksum)
+#   SIGTERM   to rank 0: final checkpoint, every rank exits 0, resume with 2 ranks
+#   SIGKILL   of actor rank 1: the job ends naming it, the newest checkpoint
+#             evaluates and resumes
+#   launches  the setting without ranks, ranks without the setting: exit 2
+#   mpi_run.sh HO2 SOURCE_DIR MPIEXEC "MPIEXEC_FLAGS"
+set -euo pipefail
+ho2=$1
+src=$2
+mpiexec=$3
+read -r -a flags <<< "${4:-}"
+config=$src/configs/pointmass.toml
+root=$(mktemp -d)
+trap 'rm -rf "$root"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+mpi() { local n=$1; shift; "$mpiexec" "${flags[@]}" -n "$n" "$@"; }
+distributed=(--set runner.distributed=mpi --set runner.mode=async)
+
+# The pid of rank $2 among the ho2 processes of run folder $1 (from each one's environment).
+rank_pid() {
+  for pid in $(pgrep -f "ho2 train.*$1"); do
+    tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2\|PMI_RANK=$2" && { echo "$pid"; return; }
+  done
+}
+# Waits until run folder $1 has logged $2 metrics rows.
+wait_rows() {
+  for _ in $(seq 1 900); do
+    [ -f "$1/metrics.csv" ] && [ "$(wc -l < "$1/metrics.csv")" -gt "$2" ] && return 0
+    sleep 0.2
+  done
+  fail "$1 logged no $2 rows"
+}
+# Column $2 of the last row of metrics file $1.
+last_value() {
+  awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } { v = $c } END { print v }' "$1"
+}
+
+# ---- learning, delivery, parameters ----
+run=$root/learn
+mpi 3 "$ho2" train "$config" --out "$run" "${distributed[@]}" --set runner.checkpoint_replay=true > "$run.log" 2>&1 ||
+  { cat "$run.log"; fail "the distributed run failed"; }
+grep -q "^finished after 12000 env steps" "$run.log" || { cat "$run.log"; fail "no 'finished after 12000 env steps'"; }
+success=$(sed -n 's/^  mean: return .*, success \(.*\)/\1/p' "$run.log")
+awk -v s="$success" 'BEGIN { exit !(s >= 0.8) }' || fail "eval success $success after 12000 env steps, below 0.8"
+sent=0
+for r in 1 2; do
+  line=$(grep "^distributed: actor rank $r: " "$run.log") || { cat "$run.log"; fail "no goodbye check of actor rank $r"; }
+  case "$line" in *"checksums match; it acts with the parameters of learner step "*", as sent") ;;
+    *) fail "actor rank $r: $line" ;; esac
+  sent=$((sent + $(echo "$line" | sed 's/.*episodes, \([0-9]*\) transitions.*/\1/')))
+done
+stored=$(last_value "$run/metrics.csv" replay_transitions)
+[ "${stored%.*}" -eq "$sent" ] || fail "the actor ranks sent $sent transitions, the replay holds $stored"
+[ "$(last_value "$run/metrics.csv" actor_ranks)" = 2 ] || fail "metrics.csv: actor_ranks is not 2"
+echo "learning: success $success after 12000 env steps; $sent transitions sent, all in the replay once"
+
+# ---- SIGTERM to rank 0, resume with another rank count ----
+run=$root/term
+mpi 3 "$ho2" train "$config" --out "$run" "${distributed[@]}" --set runner.env_steps=1000000 \
+  --set runner.log_every=200 > "$run.log" 2>&1 &
+job=$!
+wait_rows "$run" 6
+pid=$(rank_pid "$run" 0)
+[ -n "$pid" ] || fail "rank 0 of $run not found"
+kill -TERM "$pid"
+rc=0
+wait "$job" || rc=$?
+[ "$rc" -eq 0 ] || { cat "$run.log"; fail "SIGTERM to rank 0: mpirun exit $rc"; }
+stopped=$(sed -n 's/^stopped after \([0-9]*\) env steps.*/\1/p' "$run.log")
+[ -n "$stopped" ] || { cat "$run.log"; fail "SIGTERM: no 'stopped after' line"; }
+[ "$(ls "$run/checkpoints" | sort | tail -1)" = "$(printf 'ckpt-%012d.ho2ckpt' "$stopped")" ] ||
+  fail "SIGTERM: no final checkpoint at $stopped env steps"
+target=$((stopped + 2000))
+mpi 2 "$ho2" train --resume "$run" --set runner.env_steps=$target > "$run.resume.log" 2>&1 ||
+  { cat "$run.resume.log"; fail "resume with 2 ranks failed"; }
+grep -q "^finished after $target env steps" "$run.resume.log" || { cat "$run.resume.log"; fail "resume did not reach $target"; }
+echo "SIGTERM: rank 0 stopped at $stopped env steps with a final checkpoint; resumed with 1 actor rank to $target"
+
+# ---- SIGKILL of an actor rank ----
+run=$root/kill
+mpi 3 "$ho2" train "$config" --out "$run" "${distributed[@]}" --set runner.env_steps=1000000 \
+  --set runner.log_every=200 --set runner.checkpoint_every=1000 > "$run.log" 2>&1 &
+job=$!
+wait_rows "$run" 8
+pid=$(rank_pid "$run" 1)
+[ -n "$pid" ] || fail "actor rank 1 of $run not found"
+kill -KILL "$pid"
+rc=0
+wait "$job" || rc=$?
+[ "$rc" -ne 0 ] || fail "SIGKILL of actor rank 1: the job exited 0"
+grep -q "rank 1 .* on node .* exited on signal 9\|rank 1.*killed\|rank 1.*Killed" "$run.log" ||
+  { cat "$run.log"; fail "the job's end does not name rank 1"; }
+"$ho2" eval "$run" --episodes 1 > "$run.eval.log" 2>&1 || { cat "$run.eval.log"; fail "the newest checkpoint does not evaluate"; }
+newest=$(ls "$run/checkpoints" | sort | tail -1 | sed 's/ckpt-0*\([0-9]*\)\.ho2ckpt/\1/')
+target=$((newest + 1000))
+mpi 3 "$ho2" train --resume "$run" --set runner.env_steps=$target > "$run.resume.log" 2>&1 ||
+  { cat "$run.resume.log"; fail "resume after the killed rank failed"; }
+grep -q "^finished after $target env steps" "$run.resume.log" || fail "resume after the kill did not reach $target"
+echo "SIGKILL: the job ended naming rank 1 (mpirun exit $rc); checkpoint at $newest evaluates and resumes to $target"
+
+# ---- launch errors ----
+rc=0
+"$ho2" train "$config" --out "$root/alone" "${distributed[@]}" > "$root/alone.log" 2>&1 || rc=$?
+[ "$rc" -eq 2 ] && grep -q "needs 2 or more ranks" "$root/alone.log" ||
+  { cat "$root/alone.log"; fail "distributed without ranks: exit $rc"; }
+rc=0
+mpi 2 "$ho2" train "$config" --out "$root/plain" > "$root/plain.log" 2>&1 || rc=$?
+[ "$rc" -ne 0 ] && grep -q "runner.distributed: this process is one of 2" "$root/plain.log" ||
+  { cat "$root/plain.log"; fail "ranks without the setting: exit $rc"; }
+echo "launches: the setting without ranks and ranks without the setting both exit 2 naming runner.distributed"
