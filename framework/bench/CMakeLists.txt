@@ -69,3 +69,10 @@ if(dnnl_FOUND)
 else()
   message(STATUS "bench_gemm without oneDNN (apt-get install libdnnl-dev)")
 endif()
+
+# The distributed transport under mpirun (docs/distributed.md): segments and MB/s
+# from actor ranks, parameter pull latency, the learner's rate while receiving.
+if(HO2_MPI)
+  add_executable(bench_distributed bench_distributed.cpp ${bench_learner_sources})
+  target_link_libraries(bench_distributed PRIVATE ho2_framework ho2_options MPI::MPI_CXX)
+endif()

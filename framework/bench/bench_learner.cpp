@@ -26,19 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "ho2/experiment_config.hpp"
 #include "ho2/plugin_loader.hpp"
-#include "ho2/rng.hpp"
 #include "ho2/threads.hpp"
-#include "../../optimizers/mpo/mpo_optimizer.hpp"
-#include "../../optimizers/mpo/mpo_settings.hpp"
-#include "../../plugins/forward/forward_inference.hpp"
-#include "../../policies/gaussian/gaussian_policy.hpp"
-#include "../../policies/gaussian/gaussian_settings.hpp"
-#include "../../policies/mixture/mixture_policy.hpp"
-#include "../../policies/mixture/mixture_settings.hpp"
-#include "../../policies/options/options_policy.hpp"
-#include "../../policies/options/options_settings.hpp"
+#include "learner_setup.hpp"
 
 namespace {
 
@@ -48,57 +38,6 @@ double process_cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-constexpr int kBatch = 256;
-constexpr int kObservation = 11;
-constexpr int kAction = 3;
-constexpr int kSamples = 20;
-
-ho2::EnvSpec hopper_like() {
-  ho2::EnvSpec env;
-  env.groups = {{"proprio", 0, kObservation}};
-  env.observation_size = kObservation;
-  env.action_size = kAction;
-  env.action_low.assign(kAction, -1.0f);
-  env.action_high.assign(kAction, 1.0f);
-  env.task_names = {"run"};
-  env.max_episode_steps = 1000;
-  return env;
-}
-
-template <std::size_t N>
-ho2::Settings resolve(const ho2::SettingSpec (&table)[N], const char* section, const std::vector<std::string>& set) {
-  return ho2::resolve_settings(ho2::make_schema(table, N), section, set);
-}
-
-std::unique_ptr<ho2::PolicyHead> make_policy(const std::string& algo, const ho2::EnvSpec& env, std::uint64_t seed) {
-  if (algo == "mpo")
-    return std::make_unique<ho2::GaussianPolicy>(resolve(ho2::kGaussianPolicySettings, "policy", {}), env, seed);
-  if (algo == "rhpo")
-    return std::make_unique<ho2::MixturePolicy>(resolve(ho2::kMixturePolicySettings, "policy", {"num_options=4"}), env,
-                                                seed);
-  return std::make_unique<ho2::OptionPolicy>(resolve(ho2::kOptionPolicySettings, "policy", {"num_options=4"}), env,
-                                             seed);
-}
-
-ho2::SegmentBatch random_batch(const ho2::EnvSpec& env, int T, int K, std::uint64_t seed) {
-  ho2::Rng rng(seed);
-  ho2::SegmentBatch b;
-  b.steps = T;
-  b.batch = kBatch;
-  b.observations.resize((T + 1) * kBatch, env.observation_size);
-  for (Eigen::Index i = 0; i < b.observations.size(); ++i) b.observations.data()[i] = static_cast<float>(rng.normal());
-  b.actions.resize(T * kBatch, env.action_size);
-  for (Eigen::Index i = 0; i < b.actions.size(); ++i) b.actions.data()[i] = static_cast<float>(2 * rng.uniform() - 1);
-  b.rewards.resize(T * kBatch, 1);
-  for (Eigen::Index i = 0; i < b.rewards.size(); ++i) b.rewards.data()[i] = static_cast<float>(rng.uniform());
-  b.options.resize(static_cast<std::size_t>(T * kBatch));
-  for (int& o : b.options) o = static_cast<int>(rng.next() % static_cast<std::uint64_t>(K));
-  b.discounts.assign(static_cast<std::size_t>(T * kBatch), 1.0f);
-  b.valid.assign(static_cast<std::size_t>(T * kBatch), 1.0f);
-  b.tasks.assign(kBatch, 0);
-  return b;
 }
 
 double weight_count(ho2::ParameterSet& params) {
@@ -118,16 +57,11 @@ struct Result {
 
 Result measure(const std::string& algo, int T, int threads) {
   ho2::set_num_threads(threads);
-  const ho2::EnvSpec env = hopper_like();
-  auto policy = make_policy(algo, env, 1);
-  auto target = make_policy(algo, env, 2);
-  ho2::Settings inference_settings("inference");
-  inference_settings.set("action_conditioning", true);
-  ho2::ForwardInference inference(inference_settings);
-  const ho2::OptimizerContext context{&env, policy.get(), target.get(), &inference, 7};
-  ho2::MpoOptimizer optimizer(resolve(ho2::mpo::kMpoSettings, "optimizer", {}), context);
+  BenchLearner learner(algo, T);
+  ho2::PolicyHead* policy = learner.policy.get();
+  ho2::MpoOptimizer& optimizer = *learner.optimizer;
+  const ho2::SegmentBatch& batch = learner.batch;
   const int K = policy->num_options();
-  const ho2::SegmentBatch batch = random_batch(env, T, K, 3);
 
   for (int i = 0; i < 2; ++i) optimizer.step(batch);  // warm-up: tapes and buffers reach their size
   // At least 5 steps and 3 seconds: a fraction of a second of steps is at the mercy

@@ -43,6 +43,7 @@ class Mailbox {
   std::optional<Received> poll();
   // Frees the buffers of sends that completed; true when none is pending.
   bool progress();
+  std::size_t pending() const { return pending_.size(); }
   // Waits for pending sends until `deadline`; true when all completed.
   bool flush(std::chrono::steady_clock::time_point deadline);
 
