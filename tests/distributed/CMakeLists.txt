@@ -13,3 +13,10 @@ if(HO2_MPI AND MPIEXEC_EXECUTABLE)
                                              ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE} "${mpiexec_flags}")
   set_tests_properties(test_distributed_mpi PROPERTIES LABELS distributed TIMEOUT 900)
 endif()
+
+# A build without MPI refuses a distributed run, naming the fix, with exit status 2.
+if(NOT HO2_MPI)
+  add_test(NAME test_distributed_unavailable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/without_mpi.sh $<TARGET_FILE:ho2_cli>
+                                                     ${PROJECT_SOURCE_DIR}/configs/pointmass.toml)
+  set_tests_properties(test_distributed_unavailable PROPERTIES LABELS distributed TIMEOUT 60)
+endif()

@@ -18,7 +18,7 @@ namespace ho2 {
 bool built_with_mpi();
 
 // The number of ranks a launcher started this process among, from its environment
-// (Open MPI's mpirun, MPICH's Hydra, Slurm's srun); 1 when none did.
+// (Open MPI's mpirun, MPICH's Hydra, srun --mpi=pmi2); 1 when none did or it cannot tell.
 int launched_ranks();
 
 // What rank 0 trains: the experiment, its run folder and, with --resume, the state.

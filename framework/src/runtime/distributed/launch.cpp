@@ -5,10 +5,10 @@
 
 namespace ho2 {
 
-// Open MPI's mpirun, MPICH's Hydra (and Intel MPI), Slurm's srun: each tells its
-// processes the job's size in its own variable.
+// Open MPI's mpirun and MPICH's Hydra (and Intel MPI's, and srun --mpi=pmi2) tell
+// their processes the job's size before MPI starts.
 int launched_ranks() {
-  for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "SLURM_STEP_NUM_TASKS"}) {
+  for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
     const char* value = std::getenv(variable);
     if (value == nullptr || *value == '\0') continue;
     char* end = nullptr;

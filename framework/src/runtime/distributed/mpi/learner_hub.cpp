@@ -85,7 +85,10 @@ void LearnerHub::handle(const Received& m) {
     case MessageKind::Report: {
       const ActorReport report = decode_report(f.payload, from);
       rank.used += report.steps;
-      if (learner_) learner_->report(report, m.bytes.size());
+      if (!learner_) return;
+      rank.staleness_sum +=
+          static_cast<double>(report.steps) * static_cast<double>(learner_->published_version()) - report.version_sum;
+      learner_->report(report, m.bytes.size());
       return;
     }
     case MessageKind::ParamRequest:
@@ -144,7 +147,9 @@ void LearnerHub::check_goodbye(int r, const Goodbye& g) {
          std::to_string(rank.params_version) + " (checksum " + std::to_string(rank.params_checksum) + ")");
     return;
   }
-  std::cerr << "\ndistributed: " << name(r) << ": " << rank.episodes << " episodes, " << rank.transitions
+  const double staleness = rank.used > 0 ? rank.staleness_sum / static_cast<double>(rank.used) : 0.0;
+  std::cerr << "\ndistributed: " << name(r) << ": " << rank.used << " env steps, mean policy staleness " << staleness
+            << " learner steps; " << rank.episodes << " episodes, " << rank.transitions
             << " transitions received, checksums match; it acts with the parameters of learner step "
             << rank.params_version << ", as sent\n";
 }

@@ -32,6 +32,7 @@ class LearnerHub final : public RemoteActors {
   // What one actor rank was granted and used, and what arrived from it.
   struct RankState {
     std::int64_t granted = 0, used = 0;
+    double staleness_sum = 0;  // over its env steps: learner steps behind the version acted with
     std::int64_t episodes = 0, transitions = 0;
     std::uint64_t checksum = 0;
     std::int64_t params_version = -1;  // the last parameters sent to it
