@@ -36,6 +36,22 @@ wait_rows() {
   done
   fail "$1 logged no $2 rows"
 }
+# Starts a long distributed run in folder $1 (further `--set`s after $4), and once it
+# logged $2 rows sends signal $4 to rank $3; sets `rc` to mpirun's exit status.
+signal_rank() {
+  local run=$1 rows=$2 rank=$3 signal=$4
+  shift 4
+  mpi 3 "$ho2" train "$config" --out "$run" "${distributed[@]}" --set runner.env_steps=1000000 \
+    --set runner.log_every=200 "$@" > "$run.log" 2>&1 &
+  local job=$!
+  wait_rows "$run" "$rows"
+  local pid
+  pid=$(rank_pid "$run" "$rank")
+  [ -n "$pid" ] || fail "rank $rank of $run not found"
+  kill "-$signal" "$pid"
+  rc=0
+  wait "$job" || rc=$?
+}
 # Column $2 of the last row of metrics file $1.
 last_value() {
   awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next } { v = $c } END { print v }' "$1"
@@ -62,15 +78,7 @@ echo "learning: success $success after 12000 env steps; $sent transitions sent, 
 
 # ---- SIGTERM to rank 0, resume with another rank count ----
 run=$root/term
-mpi 3 "$ho2" train "$config" --out "$run" "${distributed[@]}" --set runner.env_steps=1000000 \
-  --set runner.log_every=200 > "$run.log" 2>&1 &
-job=$!
-wait_rows "$run" 6
-pid=$(rank_pid "$run" 0)
-[ -n "$pid" ] || fail "rank 0 of $run not found"
-kill -TERM "$pid"
-rc=0
-wait "$job" || rc=$?
+signal_rank "$run" 6 0 TERM
 [ "$rc" -eq 0 ] || { cat "$run.log"; fail "SIGTERM to rank 0: mpirun exit $rc"; }
 stopped=$(sed -n 's/^stopped after \([0-9]*\) env steps.*/\1/p' "$run.log")
 [ -n "$stopped" ] || { cat "$run.log"; fail "SIGTERM: no 'stopped after' line"; }
@@ -84,15 +92,7 @@ echo "SIGTERM: rank 0 stopped at $stopped env steps with a final checkpoint; res
 
 # ---- SIGKILL of an actor rank ----
 run=$root/kill
-mpi 3 "$ho2" train "$config" --out "$run" "${distributed[@]}" --set runner.env_steps=1000000 \
-  --set runner.log_every=200 --set runner.checkpoint_every=1000 > "$run.log" 2>&1 &
-job=$!
-wait_rows "$run" 8
-pid=$(rank_pid "$run" 1)
-[ -n "$pid" ] || fail "actor rank 1 of $run not found"
-kill -KILL "$pid"
-rc=0
-wait "$job" || rc=$?
+signal_rank "$run" 8 1 KILL --set runner.checkpoint_every=1000
 [ "$rc" -ne 0 ] || fail "SIGKILL of actor rank 1: the job exited 0"
 grep -q "rank 1 .* on node .* exited on signal 9\|rank 1.*killed\|rank 1.*Killed" "$run.log" ||
   { cat "$run.log"; fail "the job's end does not name rank 1"; }
