@@ -10,7 +10,8 @@ if(HO2_MPI AND MPIEXEC_EXECUTABLE)
     set(mpiexec_flags "--oversubscribe --allow-run-as-root")
   endif()
   add_test(NAME test_distributed_mpi COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_run.sh $<TARGET_FILE:ho2_cli>
-                                             ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE} "${mpiexec_flags}")
+                                             ${PROJECT_SOURCE_DIR} ${MPIEXEC_EXECUTABLE} "${mpiexec_flags}"
+                                             ${PROJECT_BINARY_DIR}/tests/faults/test_plugins)
   set_tests_properties(test_distributed_mpi PROPERTIES LABELS distributed TIMEOUT 900)
 endif()
 

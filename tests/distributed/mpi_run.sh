@@ -8,13 +8,16 @@
 #   SIGTERM   to rank 0: final checkpoint, every rank exits 0, resume with 2 ranks
 #   SIGKILL   of actor rank 1: the job ends naming it, the newest checkpoint
 #             evaluates and resumes
+#   failure   a simulator that throws on an actor rank: exit 1 naming the rank, its
+#             host, the actor and the plugin; the newest checkpoint evaluates
 #   launches  the setting without ranks, ranks without the setting: exit 2
-#   mpi_run.sh HO2 SOURCE_DIR MPIEXEC "MPIEXEC_FLAGS"
+#   mpi_run.sh HO2 SOURCE_DIR MPIEXEC "MPIEXEC_FLAGS" FAULTY_PLUGIN_DIR
 set -euo pipefail
 ho2=$1
 src=$2
 mpiexec=$3
 read -r -a flags <<< "${4:-}"
+faulty_plugins=$5
 config=$src/configs/pointmass.toml
 root=$(mktemp -d)
 trap 'rm -rf "$root"' EXIT
@@ -103,6 +106,43 @@ mpi 3 "$ho2" train --resume "$run" --set runner.env_steps=$target > "$run.resume
   { cat "$run.resume.log"; fail "resume after the killed rank failed"; }
 grep -q "^finished after $target env steps" "$run.resume.log" || fail "resume after the kill did not reach $target"
 echo "SIGKILL: the job ended naming rank 1 (mpirun exit $rc); checkpoint at $newest evaluates and resumes to $target"
+
+# ---- a plugin failing on an actor rank ----
+run=$root/failure
+cat > "$root/faulty.toml" <<TOML
+[experiment]
+name = "faulty"
+[plugins]
+paths = ["$faulty_plugins"]
+[simulator]
+plugin = "faulty"
+fault = "throw"
+fault_every = 400
+[policy]
+plugin = "template_policy"
+[inference]
+plugin = "template_inference"
+[optimizer]
+plugin = "faulty_optimizer"
+[runner]
+distributed = "mpi"
+env_steps = 100000
+min_replay = 50
+batch_size = 4
+segment_length = 4
+checkpoint_every = 100
+log_every = 100
+eval_episodes = 1
+learner_threads = 1
+TOML
+rc=0
+mpi 3 "$ho2" train "$root/faulty.toml" --out "$run" > "$run.log" 2>&1 || rc=$?
+[ "$rc" -ne 0 ] || { cat "$run.log"; fail "a throwing simulator on an actor rank: exit 0"; }
+grep -q "^error: actor rank [12] ([^)]*), actor 0 at env step [0-9]* of its rank: simulator plugin 'faulty' threw in step" \
+  "$run.log" || { cat "$run.log"; fail "the failure does not name the rank, host, actor and plugin"; }
+grep -q "its newest checkpoint is" "$run.log" || { cat "$run.log"; fail "the failure does not name the newest checkpoint"; }
+"$ho2" eval "$run" --episodes 1 > "$run.eval.log" 2>&1 || { cat "$run.eval.log"; fail "the failed run's checkpoint does not evaluate"; }
+echo "failure: $(grep -o "^error: actor rank [12] ([^)]*), actor 0" "$run.log") ... ended the run (mpirun exit $rc); its checkpoint evaluates"
 
 # ---- launch errors ----
 rc=0

@@ -656,7 +656,7 @@ class Run final : private LearnerEndpoint {
   }
   void fail(const std::string& message) override {
     try {
-      throw PluginFault(message + "; " + checkpoint_note());
+      throw PluginFault(message);  // run() adds what the run leaves on disk
     } catch (...) {
       failure_.capture_current();
     }

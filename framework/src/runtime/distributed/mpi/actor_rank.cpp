@@ -78,7 +78,7 @@ void ActorRank::actor_loop(std::size_t i) {
     try {
       actor.step();
     } catch (const std::exception& e) {
-      record_failure("actor " + std::to_string(i) + " at its env step " + std::to_string(claimed_.load()) + ": " +
+      record_failure("actor " + std::to_string(i) + " at env step " + std::to_string(claimed_.load()) + " of its rank: " +
                      e.what());
       return;
     }
