@@ -4,7 +4,8 @@
 #   learning  the success the single-process learning test asks for (0.8) within its
 #             budget (12000 env steps); every episode each rank sent arrived once
 #             (count and checksum) and the replay holds all their transitions; each
-#             rank ends with the parameters the learner sent it (checksum)
+#             rank ends with the parameters the learner sent it (checksum); the
+#             ranks' rows in actor_ranks.csv add up to the run's env steps
 #   SIGTERM   to rank 0: final checkpoint, every rank exits 0, resume with 2 ranks
 #   SIGKILL   of actor rank 1: the job ends naming it, the newest checkpoint
 #             evaluates and resumes
@@ -77,7 +78,13 @@ done
 stored=$(last_value "$run/metrics.csv" replay_transitions)
 [ "${stored%.*}" -eq "$sent" ] || fail "the actor ranks sent $sent transitions, the replay holds $stored"
 [ "$(last_value "$run/metrics.csv" actor_ranks)" = 2 ] || fail "metrics.csv: actor_ranks is not 2"
-echo "learning: success $success after 12000 env steps; $sent transitions sent, all in the replay once"
+# actor_ranks.csv: each rank's env steps of every row add up to the run's, each once.
+per_rank=$(awk -F, 'NR > 1 { steps[$2] += $3; if ($4 != "" && $4 < 0) bad = 1 }
+                    END { print steps[1] + 0, steps[2] + 0, bad + 0 }' "$run/actor_ranks.csv")
+read -r steps1 steps2 negative <<< "$per_rank"
+[ $((steps1 + steps2)) -eq 12000 ] && [ "$steps1" -gt 0 ] && [ "$steps2" -gt 0 ] && [ "$negative" -eq 0 ] ||
+  fail "actor_ranks.csv: rank 1 took $steps1 and rank 2 $steps2 env steps (not 12000 together, or a negative staleness)"
+echo "learning: success $success after 12000 env steps ($steps1 + $steps2 by the two ranks); $sent transitions sent, all in the replay once"
 
 # ---- SIGTERM to rank 0, resume with another rank count ----
 run=$root/term

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ho2/runtime/actor_messages.hpp"
 #include "ho2/runtime/trainer.hpp"
@@ -31,10 +32,20 @@ class LearnerEndpoint {
   virtual void fail(const std::string& message) = 0;
 };
 
+// One actor rank's share of a metrics row (actor_ranks.csv): since the previous row.
+struct RankRow {
+  int rank = 0;
+  std::int64_t env_steps = 0;
+  double staleness_sum = 0;  // over those steps, learner steps behind the version acted with
+  std::int64_t bytes = 0;    // of the frames it sent
+};
+
 class RemoteActors {
  public:
   virtual ~RemoteActors() = default;
   virtual int ranks() const = 0;  // actor ranks
+  // Every actor rank's row since the previous call (called from the trainer's thread).
+  virtual std::vector<RankRow> take_rows() = 0;
   // Starts serving `learner` from a thread of its own.
   virtual void start(LearnerEndpoint& learner) = 0;
   // Tells every actor rank to stop, takes what they still send, checks their

@@ -111,6 +111,11 @@ class Run final : private LearnerEndpoint {
     write_file_atomically(dir_ / "config.toml", config.resolved_toml());
     metrics_ = std::make_unique<MetricsLog>(dir_ / "metrics.csv", csv_columns, resume.has_value(),
                                             static_cast<double>(env_steps_));
+    if (remote_)
+      rank_metrics_ = std::make_unique<MetricsLog>(
+          dir_ / "actor_ranks.csv",
+          std::vector<std::string>{"env_steps", "rank", "rank_env_steps", "policy_staleness_mean", "received_bytes"},
+          resume.has_value(), static_cast<double>(env_steps_));
     watchdog_ = std::make_unique<Watchdog>(runner_.get_float("step_timeout_s"), watched_places(),
                                            [this](const std::string& report) { end_hung_run(report); });
   }
@@ -370,13 +375,25 @@ class Run final : private LearnerEndpoint {
     last_row_env_ = env_steps_;
     last_row_learner_ = learner_steps_;
   }
-  // The transport's share of a row: its ranks, what they sent, how old their policy was.
+  // The transport's share of a row: its ranks, what they sent, how old their policy
+  // was; and each rank's own row in actor_ranks.csv.
   void add_distributed_columns(std::map<std::string, double>& row, double dt) {
-    std::lock_guard lock(stats_mutex_);
-    row["actor_ranks"] = remote_->ranks();
-    row["received_bytes_per_s"] = static_cast<double>(remote_row_.bytes) / dt;
-    if (remote_row_.steps > 0) row["policy_staleness_mean"] = remote_row_.staleness_sum / static_cast<double>(remote_row_.steps);
-    remote_row_ = RemoteRow{};
+    {
+      std::lock_guard lock(stats_mutex_);
+      row["actor_ranks"] = remote_->ranks();
+      row["received_bytes_per_s"] = static_cast<double>(remote_row_.bytes) / dt;
+      if (remote_row_.steps > 0)
+        row["policy_staleness_mean"] = remote_row_.staleness_sum / static_cast<double>(remote_row_.steps);
+      remote_row_ = RemoteRow{};
+    }
+    for (const RankRow& r : remote_->take_rows()) {
+      std::map<std::string, double> rank_row = {{"env_steps", static_cast<double>(env_steps_)},
+                                                {"rank", r.rank},
+                                                {"rank_env_steps", static_cast<double>(r.env_steps)},
+                                                {"received_bytes", static_cast<double>(r.bytes)}};
+      if (r.env_steps > 0) rank_row["policy_staleness_mean"] = r.staleness_sum / static_cast<double>(r.env_steps);
+      rank_metrics_->write(rank_row);
+    }
   }
   void show_progress(const std::map<std::string, double>& row) {
     const std::int64_t budget = runner_.get_int("env_steps");
@@ -702,6 +719,7 @@ class Run final : private LearnerEndpoint {
   Rng learner_rng_;
   SegmentBatch batch_;
   std::unique_ptr<MetricsLog> metrics_;
+  std::unique_ptr<MetricsLog> rank_metrics_;  // actor_ranks.csv of a distributed run
   ProgressLine progress_;
   std::vector<EvalResult> evaluations_;
   bool pending_eval_ = false;

@@ -72,6 +72,10 @@ void LearnerHub::handle(const Received& m) {
   const std::string from = name(m.source);
   const Frame f = unframe(m.bytes, from);
   RankState& rank = ranks_[static_cast<std::size_t>(m.source)];
+  {
+    std::lock_guard lock(rows_mutex_);
+    rank.row.bytes += static_cast<std::int64_t>(m.bytes.size());
+  }
   switch (f.kind) {
     case MessageKind::Episode: {
       ++rank.episodes;
@@ -86,8 +90,14 @@ void LearnerHub::handle(const Received& m) {
       const ActorReport report = decode_report(f.payload, from);
       rank.used += report.steps;
       if (!learner_) return;
-      rank.staleness_sum +=
+      const double staleness =
           static_cast<double>(report.steps) * static_cast<double>(learner_->published_version()) - report.version_sum;
+      rank.staleness_sum += staleness;
+      {
+        std::lock_guard lock(rows_mutex_);
+        rank.row.env_steps += report.steps;
+        rank.row.staleness_sum += staleness;
+      }
       learner_->report(report, m.bytes.size());
       return;
     }
@@ -173,6 +183,18 @@ void LearnerHub::grant_credit() {
     granted += more;
     mailbox_.send(r, frame(MessageKind::Grant, encode_counter(rank.granted)));
   }
+}
+
+std::vector<RankRow> LearnerHub::take_rows() {
+  std::lock_guard lock(rows_mutex_);
+  std::vector<RankRow> rows;
+  for (int r = 1; r < session_.size(); ++r) {
+    RankRow& row = ranks_[static_cast<std::size_t>(r)].row;
+    row.rank = r;
+    rows.push_back(row);
+    row = RankRow{};
+  }
+  return rows;
 }
 
 bool LearnerHub::all_said_goodbye() const {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,6 +26,7 @@ class LearnerHub final : public RemoteActors {
   LearnerHub& operator=(const LearnerHub&) = delete;
 
   int ranks() const override { return session_.size() - 1; }
+  std::vector<RankRow> take_rows() override;
   void start(LearnerEndpoint& learner) override;
   void stop() override;
 
@@ -33,6 +35,7 @@ class LearnerHub final : public RemoteActors {
   struct RankState {
     std::int64_t granted = 0, used = 0;
     double staleness_sum = 0;  // over its env steps: learner steps behind the version acted with
+    RankRow row;               // since the last metrics row (under rows_mutex_)
     std::int64_t episodes = 0, transitions = 0;
     std::uint64_t checksum = 0;
     std::int64_t params_version = -1;  // the last parameters sent to it
@@ -56,6 +59,7 @@ class LearnerHub final : public RemoteActors {
   std::string params_frame_;            // the newest parameters, framed once per version
   std::int64_t params_frame_version_ = -1;
   std::uint64_t params_frame_checksum_ = 0;
+  std::mutex rows_mutex_;
   std::atomic<bool> stopping_{false};
   bool stop_sent_ = false;
   int next_rank_ = 0;  // the actor rank grant_credit() asks first next time
