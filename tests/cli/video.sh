@@ -4,7 +4,7 @@
 # identical on a second run; the MP4 path pipes exactly frames x W x H x 3 bytes to
 # ffmpeg (a stand-in on PATH records what it reads); an unknown camera or task exits
 # 2 naming the choices, a missing checkpoint exits 1, an .mp4 without ffmpeg exits 1
-# naming the package.
+# naming the package, and so does a machine without EGL.
 set -uo pipefail
 ho2=$1
 src=$2
@@ -54,4 +54,9 @@ out=$("$ho2" video "$tmp/missing" 2>&1); rc=$?
 [ $rc -eq 1 ] && echo "$out" | grep -q "holds none" || fail "missing checkpoint: exit $rc, $out"
 out=$("$ho2" video "$tmp/run" --size 40 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "bad --size: exit $rc, $out"
-echo "video: $frames frames, deterministic, ffmpeg pipe and errors as expected"
+# No EGL implementation (glvnd told to load a vendor file that does not exist): a
+# clear error naming the packages, no crash.
+out=$(__EGL_VENDOR_LIBRARY_FILENAMES=$tmp/no-egl-vendor.json "$ho2" video "$tmp/run" --out "$tmp/d" 2>&1); rc=$?
+[ $rc -eq 1 ] && echo "$out" | grep -q "offscreen rendering: no surfaceless EGL display and no EGL device" &&
+  echo "$out" | grep -q "apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri" || fail "no EGL: exit $rc, $out"
+echo "video: $frames frames, deterministic, ffmpeg pipe and errors (no EGL included) as expected"
