@@ -126,6 +126,28 @@ TEST_CASE("save/load: parameters and Adam state round trip bit-exactly") {
   CHECK_THROWS_AS(load_parameters(b.params, file), SerializationError);
 }
 
+TEST_CASE("save/load: an Adam state saved before its first step loads and steps as a fresh one") {
+  ParameterSet params;
+  Rng rng{5};
+  Mlp mlp{params, "net", 3, {4, 2}, rng, {}};
+  Adam fresh{params};
+  std::stringstream state;
+  fresh.save(state);  // no step yet: zero moments for every parameter
+  Adam loaded{params};
+  loaded.load(state);
+  CHECK(loaded.step_count() == 0);
+  std::vector<Matrix> start, after_fresh;
+  for (const Parameter& p : params) start.push_back(p.value);
+  for (Parameter& p : params) p.grad.setConstant(0.5f);
+  fresh.step();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    after_fresh.push_back(params[i].value);
+    params[i].value = start[i];
+  }
+  loaded.step();
+  for (std::size_t i = 0; i < params.size(); ++i) CHECK(params[i].value == after_fresh[i]);
+}
+
 TEST_CASE("save/load: damaged and mismatched archives raise SerializationError") {
   Trained a;
   std::stringstream ps;

@@ -176,6 +176,21 @@ TEST_CASE("a run resumed without its replay keeps to the learner ratio once the 
   CHECK(async.learner_steps >= due(530) - 101);
 }
 
+TEST_CASE("a checkpoint written before the first learner step resumes") {
+  // min_replay 1000 with checkpoints every 300 env steps: the first two checkpoints
+  // hold an optimizer that has not stepped yet.
+  const fs::path dir = fresh_dir("before_learning");
+  const TrainSummary first = train(config({"runner.env_steps=600", "runner.checkpoint_every=300", "runner.min_replay=1000",
+                                           "runner.eval_every=600", "runner.checkpoint_replay=true"}),
+                                   dir);
+  REQUIRE(first.learner_steps == 0);
+  const CheckpointState state = read_checkpoint(first.last_checkpoint);
+  const TrainSummary resumed =
+      train(load_experiment_text(state.config_toml, dir / "config.toml", {"runner.env_steps=1500"}), dir, state);
+  CHECK(resumed.env_steps == 1500);
+  CHECK(resumed.learner_steps > 0);
+}
+
 TEST_CASE("a corrupt or truncated checkpoint is rejected whole") {
   const fs::path dir = fresh_dir("corrupt");
   const TrainSummary s = train(config({"runner.env_steps=600", "runner.eval_every=600"}), dir);

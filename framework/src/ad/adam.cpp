@@ -2,6 +2,7 @@
 
 #include "ho2/ad/serialization.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -44,18 +45,24 @@ void BasicAdam<T>::step() {
   }
 }
 
+// Every parameter's moments, zero for those no step has touched yet: a checkpoint
+// written before the first learner step loads like any other.
 template <class T>
 void BasicAdam<T>::save(std::ostream& os) const {
+  const std::size_t n = params_->size();
+  std::vector<MatrixT<T>> zeros;
+  zeros.reserve(n - std::min(n, m_.size()));  // no reallocation: the views point into it
   std::vector<std::string> names;
-  names.reserve(2 * m_.size());
-  for (std::size_t i = 0; i < m_.size(); ++i) {
+  names.reserve(2 * n);
+  std::vector<TensorView<T>> views;
+  for (std::size_t i = 0; i < n; ++i) {
+    const MatrixT<T>& value = (*params_)[i].value;
+    const MatrixT<T>* m = i < m_.size() ? &m_[i] : &zeros.emplace_back(MatrixT<T>::Zero(value.rows(), value.cols()));
+    const MatrixT<T>* v = i < v_.size() ? &v_[i] : m;
     names.push_back((*params_)[i].name + ".m");
     names.push_back((*params_)[i].name + ".v");
-  }
-  std::vector<TensorView<T>> views;
-  for (std::size_t i = 0; i < m_.size(); ++i) {
-    views.push_back({names[2 * i], &m_[i]});
-    views.push_back({names[2 * i + 1], &v_[i]});
+    views.push_back({names[2 * i], m});
+    views.push_back({names[2 * i + 1], v});
   }
   write_tensor_archive<T>(os, "adam", static_cast<std::uint64_t>(t_), views);
 }

@@ -415,7 +415,6 @@ class Run final : private LearnerEndpoint {
     CheckpointState s;
     s.config_toml = experiment_.config().resolved_toml();
     s.env_steps = env_steps_;
-    s.learner_steps = learner_steps_;
     drain_actor_stats();
     s.episodes = episodes_;
     s.blowups = blowups_;
@@ -423,9 +422,12 @@ class Run final : private LearnerEndpoint {
     s.pending_eval = pending_eval_;
     s.learn_start = learn_start_;
     s.wall_s = wall();
-    s.learner_rng = learner_rng_.state();
     {
       std::lock_guard lock(learner_mutex_);  // a consistent learner: no step in flight
+      // Its counter and random stream with its parameters: the learner thread
+      // advances all of them within one step.
+      s.learner_steps = learner_steps_;
+      s.learner_rng = learner_rng_.state();
       // Async: a fault of the learner or of an actor drained above is raised by now;
       // it ends the run instead of a checkpoint of what it may have left half done.
       if (failure_.raised()) failure_.rethrow();
