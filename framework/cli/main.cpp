@@ -9,6 +9,14 @@
 #include "ho2/errors.hpp"
 #include "ho2/version.hpp"
 
+namespace {
+
+// One write: under mpirun the ranks' and the launcher's messages share a terminal,
+// and a line written in pieces can be split by another process's output.
+void report_error(const char* what) { std::cerr << (std::string("error: ") + what + "\n") << std::flush; }
+
+}  // namespace
+
 int main(int argc, char** argv) {
   // Actor threads share the cores with the learner's OpenMP team: idle OpenMP
   // threads must sleep rather than spin, or they starve the actors.
@@ -17,7 +25,7 @@ int main(int argc, char** argv) {
   try {
     ho2::detail::gemm_kernels();
   } catch (const std::runtime_error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    report_error(e.what());
     return ho2::kUsageError;
   }
   CLI::App app{"ho2 " HO2_VERSION_STRING ": hierarchical off-policy option learning (HO2, RHPO, MPO)"};
@@ -50,10 +58,10 @@ int main(int argc, char** argv) {
     std::cerr << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " error" : " errors") << "\n";
     return ho2::kUsageError;
   } catch (const ho2::UnknownPlugin& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    report_error(e.what());
     return ho2::kUsageError;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    report_error(e.what());
     return ho2::kFailure;
   }
 }

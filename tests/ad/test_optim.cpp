@@ -146,6 +146,20 @@ TEST_CASE("save/load: an Adam state saved before its first step loads and steps 
   }
   loaded.step();
   for (std::size_t i = 0; i < params.size(); ++i) CHECK(params[i].value == after_fresh[i]);
+
+  // An archive without moments: at step 0 a fresh state (as checkpoints written before
+  // the first learner step held it), after a step a mismatch.
+  ParameterSet none;
+  Adam empty{none};
+  std::stringstream at_zero;
+  empty.save(at_zero);
+  Adam from_empty{params};
+  from_empty.load(at_zero);
+  CHECK(from_empty.step_count() == 0);
+  empty.step();
+  std::stringstream at_one;
+  empty.save(at_one);
+  CHECK_THROWS_AS(from_empty.load(at_one), SerializationError);
 }
 
 TEST_CASE("save/load: damaged and mismatched archives raise SerializationError") {

@@ -125,6 +125,7 @@ paths = ["$faulty_plugins"]
 plugin = "faulty"
 fault = "throw"
 fault_every = 400
+step_seconds = 0.002  # slow enough for checkpoints (every 100 env steps) before the fault
 [policy]
 plugin = "template_policy"
 [inference]
@@ -145,11 +146,12 @@ TOML
 rc=0
 mpi 3 "$ho2" train "$root/faulty.toml" --out "$run" > "$run.log" 2>&1 || rc=$?
 [ "$rc" -ne 0 ] || { cat "$run.log"; fail "a throwing simulator on an actor rank: exit 0"; }
-grep -q "^error: actor rank [12] ([^)]*), actor 0 at env step [0-9]* of its rank: simulator plugin 'faulty' threw in step" \
+# (mpirun's own report may land inside rank 0's line: the message is matched alone)
+grep -q "actor rank [12] ([^)]*), actor 0 at env step [0-9]* of its rank: simulator plugin 'faulty' threw in step" \
   "$run.log" || { cat "$run.log"; fail "the failure does not name the rank, host, actor and plugin"; }
 grep -q "its newest checkpoint is" "$run.log" || { cat "$run.log"; fail "the failure does not name the newest checkpoint"; }
 "$ho2" eval "$run" --episodes 1 > "$run.eval.log" 2>&1 || { cat "$run.eval.log"; fail "the failed run's checkpoint does not evaluate"; }
-echo "failure: $(grep -o "^error: actor rank [12] ([^)]*), actor 0" "$run.log") ... ended the run (mpirun exit $rc); its checkpoint evaluates"
+echo "failure: $(grep -o "actor rank [12] ([^)]*), actor 0" "$run.log") ... ended the run (mpirun exit $rc); its checkpoint evaluates"
 
 # ---- launch errors ----
 rc=0

@@ -80,6 +80,14 @@ void BasicAdam<T>::load(std::istream& is) {
       shapes.emplace_back(p.value.rows(), p.value.cols());
     }
   }
+  if (archive.tensors.empty() && archive.metadata == 0 && !names.empty()) {
+    // No moments at step 0: a state no step had touched yet, as checkpoints written
+    // before the first learner step held it until zero moments were saved for it.
+    m_.clear();
+    v_.clear();
+    t_ = 0;
+    return;
+  }
   check_tensor_layout(archive, names, shapes);
   m_.clear();
   v_.clear();

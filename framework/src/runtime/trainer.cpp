@@ -285,19 +285,11 @@ class Run final : private LearnerEndpoint {
   void drain_actor_stats() {
     for (std::size_t i = 0; i < actors_.size(); ++i) {
       const auto lock = actor_locks_[i]->take();
-      add_stats(row_stats_, actors_[i]->take_stats());
+      row_stats_ += actors_[i]->take_stats();
     }
     std::lock_guard lock(stats_mutex_);
-    add_stats(row_stats_, remote_row_.stats);
+    row_stats_ += remote_row_.stats;
     remote_row_.stats = ActorStats{};
-  }
-  static void add_stats(ActorStats& to, const ActorStats& s) {
-    to.steps += s.steps;
-    to.episodes += s.episodes;
-    to.option_changes += s.option_changes;
-    to.blowups += s.blowups;
-    to.return_sum += s.return_sum;
-    to.success_sum += s.success_sum;
   }
 
   // ---- periodic work ----
@@ -649,7 +641,7 @@ class Run final : private LearnerEndpoint {
   void report(const ActorReport& r, std::size_t message_bytes) override {
     {
       std::lock_guard lock(stats_mutex_);
-      add_stats(remote_row_.stats, r.stats);
+      remote_row_.stats += r.stats;
       remote_row_.bytes += message_bytes;
       remote_row_.steps += r.steps;
       // Each step's staleness: the learner steps since the version it acted with.

@@ -25,6 +25,16 @@ struct ActorStats {
   std::int64_t blowups = 0;         // episodes cut by a physics blow-up
   double return_sum = 0;            // of finished episodes, active task's reward
   double success_sum = 0;
+
+  ActorStats& operator+=(const ActorStats& s) {
+    steps += s.steps;
+    episodes += s.episodes;
+    option_changes += s.option_changes;
+    blowups += s.blowups;
+    return_sum += s.return_sum;
+    success_sum += s.success_sum;
+    return *this;
+  }
 };
 
 class Actor {

@@ -86,12 +86,7 @@ void ActorRank::actor_loop(std::size_t i) {
     std::lock_guard lock(outbox_mutex_);
     ++report_.steps;
     report_.version_sum += static_cast<double>(acting_version);
-    report_.stats.steps += stats.steps;
-    report_.stats.episodes += stats.episodes;
-    report_.stats.option_changes += stats.option_changes;
-    report_.stats.blowups += stats.blowups;
-    report_.stats.return_sum += stats.return_sum;
-    report_.stats.success_sum += stats.success_sum;
+    report_.stats += stats;
   }
 }
 
