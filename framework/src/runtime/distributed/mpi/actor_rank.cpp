@@ -2,12 +2,10 @@
 
 #include <chrono>
 #include <iostream>
-#include <sstream>
 #include <thread>
 
 #include "../../byte_codec.hpp"
 #include "../../run_threads.hpp"
-#include "ho2/ad/serialization.hpp"
 #include "ho2/errors.hpp"
 #include "ho2/runtime/trainer.hpp"
 
@@ -19,27 +17,21 @@ constexpr auto kReportEvery = std::chrono::milliseconds(5);
 // After a signal the rank stops stepping and waits this long for rank 0's stop.
 constexpr auto kStopWait = std::chrono::seconds(60);
 
-std::string serialized(const ParameterSet& p) {
-  std::ostringstream out;
-  save_parameters(p, out);
-  return out.str();
-}
-
 }  // namespace
 
 ActorRank::ActorRank(const ExperimentConfig& config, const MpiSession& session, std::int64_t start_env_steps)
     : experiment_(config), session_(session), policy_refresh_(config.runner.get_int("policy_refresh")),
-      params_(experiment_.make_policy()) {
-  const int per_rank = static_cast<int>(config.runner.get_int("actors"));
-  for (int i = 0; i < per_rank; ++i) {
-    const int index = (session.rank() - 1) * per_rank + i;
-    auto actor = std::make_unique<Actor>(experiment_, index, static_cast<EpisodeSink&>(*this));
-    if (start_env_steps > 0)
-      actor->restore(Rng(experiment_.seed()).split(1000 + static_cast<std::uint64_t>(index)).split(
-                         static_cast<std::uint64_t>(start_env_steps)).state(),
-                     0);
-    actors_.push_back(std::move(actor));
-  }
+      params_(experiment_.make_policy()),
+      actors_(experiment_, static_cast<int>(config.runner.get_int("actors")),
+              (session.rank() - 1) * static_cast<int>(config.runner.get_int("actors")), *this, " of its rank") {
+  if (start_env_steps <= 0) return;
+  const int first = (session.rank() - 1) * static_cast<int>(actors_.size());
+  for (std::size_t i = 0; i < actors_.size(); ++i)
+    actors_.actor(i).restore(Rng(experiment_.seed())
+                                 .split(1000 + static_cast<std::uint64_t>(first) + i)
+                                 .split(static_cast<std::uint64_t>(start_env_steps))
+                                 .state(),
+                             0);
 }
 
 std::string ActorRank::name() const { return "actor rank " + std::to_string(session_.rank()) + " (" + session_.host() + ")"; }
@@ -53,40 +45,31 @@ void ActorRank::deliver(const Episode& episode) {
   outbox_.push_back(frame(MessageKind::Episode, payload));
 }
 
-// One env step of the rank's credit, if any is left.
-bool ActorRank::claim_step() {
+// One env step of the rank's credit, once parameters have arrived.
+ActorHost::Claim ActorRank::claim() {
+  if (params_.version() < 0) return {Claim::Wait};
   std::int64_t claimed = claimed_.load();
   while (claimed < granted_.load())
-    if (claimed_.compare_exchange_weak(claimed, claimed + 1)) return true;
-  return false;
+    if (claimed_.compare_exchange_weak(claimed, claimed + 1)) return {Claim::Step, claimed + 1};
+  return {Claim::Wait};
 }
 
-void ActorRank::actor_loop(std::size_t i) {
-  Actor& actor = *actors_[i];
-  std::int64_t since_refresh = 0, acting_version = -1;
-  while (!threads_done_.load()) {
-    if (version_.load() < 0 || !claim_step()) {
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
-      continue;
-    }
-    if (acting_version < 0 || ++since_refresh >= policy_refresh_) {
-      std::lock_guard lock(params_mutex_);
-      actor.policy().copy_parameters(params_->parameters(), scaling_);
-      acting_version = version_.load();
-      since_refresh = 0;
-    }
-    try {
-      actor.step();
-    } catch (const std::exception& e) {
-      record_failure("actor " + std::to_string(i) + " at env step " + std::to_string(claimed_.load()) + " of its rank: " +
-                     e.what());
-      return;
-    }
-    const ActorStats stats = actor.take_stats();
-    std::lock_guard lock(outbox_mutex_);
-    ++report_.steps;
-    report_.version_sum += static_cast<double>(acting_version);
-    report_.stats += stats;
+void ActorRank::stepped(std::size_t actor, std::int64_t version) {
+  const ActorStats stats = actors_.actor(actor).take_stats();  // only this thread steps it
+  std::lock_guard lock(outbox_mutex_);
+  ++report_.steps;
+  report_.version_sum += static_cast<double>(version);
+  report_.stats += stats;
+}
+
+// The step's exception names the actor and the step (ActorPool).
+void ActorRank::actor_failed() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    record_failure(e.what());
+  } catch (...) {
+    record_failure("an exception of unknown type");
   }
 }
 
@@ -98,11 +81,7 @@ void ActorRank::record_failure(const std::string& what) {
 
 void ActorRank::load_params(const ParamsMessage& p) {
   if (p.parameters.empty()) return;  // the version held is the newest
-  std::lock_guard lock(params_mutex_);
-  std::istringstream in(p.parameters);
-  load_parameters(params_->parameters(), in);
-  scaling_ = p.scaling;
-  version_ = p.version;
+  params_.load(p);
 }
 
 void ActorRank::handle(const Frame& f) {
@@ -147,7 +126,14 @@ int ActorRank::run() {
   mailbox_.send(0, frame(MessageKind::ParamRequest, encode_counter(-1)));
   {
     ThreadGroup threads(threads_done_);
-    for (std::size_t i = 0; i < actors_.size(); ++i) threads.spawn([this, i] { actor_loop(i); });
+    for (std::size_t i = 0; i < actors_.size(); ++i)
+      threads.spawn([this, i] {
+        try {
+          actors_.run_thread(i, *this, params_, policy_refresh_);
+        } catch (...) {
+          actor_failed();
+        }
+      });
     while (!stop) {
       try {
         while (auto message = mailbox_.poll()) {
@@ -163,7 +149,7 @@ int ActorRank::run() {
         record_failure(std::string("its transport: ") + e.what());
       }
       if (!request_out && claimed_.load() - claimed_at_request >= policy_refresh_) {
-        mailbox_.send(0, frame(MessageKind::ParamRequest, encode_counter(version_.load())));
+        mailbox_.send(0, frame(MessageKind::ParamRequest, encode_counter(params_.version())));
         request_out = true;
         claimed_at_request = claimed_.load();
       }
@@ -195,11 +181,8 @@ int ActorRank::run() {
     std::lock_guard lock(outbox_mutex_);
     goodbye = sent_;
   }
-  {
-    std::lock_guard lock(params_mutex_);
-    goodbye.params_version = version_.load();
-    if (goodbye.params_version >= 0) goodbye.params_checksum = fnv1a(serialized(params_->parameters()));
-  }
+  goodbye.params_version = params_.version();
+  if (goodbye.params_version >= 0) goodbye.params_checksum = params_.checksum();
   mailbox_.send(0, frame(MessageKind::Goodbye, encode_goodbye(goodbye)));
   if (!mailbox_.flush(Clock::now() + std::chrono::seconds(30)))
     std::cerr << name() << ": messages to rank 0 still pending at exit\n";

@@ -16,20 +16,25 @@
 #include "ho2/runtime/actor.hpp"
 #include "ho2/runtime/actor_messages.hpp"
 #include "ho2/runtime/experiment.hpp"
+#include "../../actor_pool.hpp"
+#include "../../policy_store.hpp"
 #include "mailbox.hpp"
 
 namespace ho2 {
 
-class ActorRank final : private EpisodeSink {
+class ActorRank final : private EpisodeSink, private ActorHost {
  public:
   ActorRank(const ExperimentConfig& config, const MpiSession& session, std::int64_t start_env_steps);
   // Runs until rank 0 says stop; 0, or 1 when its actors failed.
   int run();
 
  private:
-  void deliver(const Episode& episode) override;  // from the actor threads
-  void actor_loop(std::size_t i);
-  bool claim_step();
+  // From the actor threads: their episodes, their steps against the credit.
+  void deliver(const Episode& episode) override;
+  Claim claim() override;
+  void stepped(std::size_t actor, std::int64_t version) override;
+  void actor_failed() override;
+  bool stopping() const override { return threads_done_.load(); }
   void handle(const Frame& message);  // a grant or parameters
   void load_params(const ParamsMessage& params);
   void send_outbox();
@@ -40,14 +45,9 @@ class ActorRank final : private EpisodeSink {
   Experiment experiment_;
   const MpiSession& session_;
   Mailbox mailbox_;
-  std::vector<std::unique_ptr<Actor>> actors_;
   std::int64_t policy_refresh_;
-
-  // The learner's newest parameters as received (actors copy them under the mutex).
-  std::mutex params_mutex_;
-  PluginPtr<PolicyHead> params_;
-  ObservationScaling scaling_;
-  std::atomic<std::int64_t> version_{-1};
+  PolicyStore params_;  // the learner's newest parameters as received
+  ActorPool actors_;
 
   std::atomic<std::int64_t> granted_{0}, claimed_{0};
   std::atomic<bool> threads_done_{false};
