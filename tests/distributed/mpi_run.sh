@@ -8,10 +8,12 @@
 #             ranks' rows in actor_ranks.csv add up to the run's env steps
 #   SIGTERM   to rank 0: final checkpoint, every rank exits 0, resume with 2 ranks
 #   SIGKILL   of actor rank 1: the job ends naming it, the newest checkpoint
-#             evaluates and resumes
+#             evaluates and resumes, with its evaluations on actor rank 1
+#             (runner.evaluate_on = "actor_rank"), each in a metrics row
 #   failure   a simulator that throws on an actor rank: exit 1 naming the rank, its
 #             host, the actor and the plugin; the newest checkpoint evaluates
-#   launches  the setting without ranks, ranks without the setting: exit 2
+#   launches  the setting without ranks, ranks without the setting, evaluation on
+#             an actor rank without ranks: exit 2
 #   mpi_run.sh HO2 SOURCE_DIR MPIEXEC "MPIEXEC_FLAGS" FAULTY_PLUGIN_DIR
 set -euo pipefail
 ho2=$1
@@ -109,10 +111,20 @@ grep -q "rank 1 .* on node .* exited on signal 9\|rank 1.*killed\|rank 1.*Killed
 "$ho2" eval "$run" --episodes 1 > "$run.eval.log" 2>&1 || { cat "$run.eval.log"; fail "the newest checkpoint does not evaluate"; }
 newest=$(ls "$run/checkpoints" | sort | tail -1 | sed 's/ckpt-0*\([0-9]*\)\.ho2ckpt/\1/')
 target=$((newest + 1000))
-mpi 3 "$ho2" train --resume "$run" --set runner.env_steps=$target > "$run.resume.log" 2>&1 ||
+mpi 3 "$ho2" train --resume "$run" --set runner.env_steps=$target --set runner.evaluate_on=actor_rank \
+  --set runner.eval_every=200 --set runner.eval_episodes=2 > "$run.resume.log" 2>&1 ||
   { cat "$run.resume.log"; fail "resume after the killed rank failed"; }
 grep -q "^finished after $target env steps" "$run.resume.log" || fail "resume after the kill did not reach $target"
-echo "SIGKILL: the job ended naming rank 1 (mpirun exit $rc); checkpoint at $newest evaluates and resumes to $target"
+ran=$(sed -n 's/^distributed: actor rank 1: .*; it ran \([0-9]*\) evaluations$/\1/p' "$run.resume.log")
+[ "${ran:-0}" -ge 2 ] || { cat "$run.resume.log"; fail "actor rank 1 ran ${ran:-no} evaluations of the 5 asked for"; }
+grep -q "^distributed: actor rank 2: .*as sent$" "$run.resume.log" || fail "actor rank 2 ran evaluations or said no goodbye"
+# Each of them in a row of its own after the resume point (and the final one on rank 0
+# unless the last of them was at the final step).
+rows=$(awk -F, -v from="$newest" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "eval_return_mean") c = i; next }
+                                  $1 > from && $c != "" { n++ } END { print n + 0 }' "$run/metrics.csv")
+[ "$rows" -ge "$ran" ] || fail "metrics.csv has $rows evaluation rows after $newest, fewer than the $ran of actor rank 1"
+echo "SIGKILL: the job ended naming rank 1 (mpirun exit $rc); checkpoint at $newest evaluates and resumes to $target" \
+  "with $ran evaluations on actor rank 1"
 
 # ---- a plugin failing on an actor rank ----
 run=$root/failure
@@ -162,4 +174,9 @@ rc=0
 mpi 2 "$ho2" train "$config" --out "$root/plain" > "$root/plain.log" 2>&1 || rc=$?
 [ "$rc" -ne 0 ] && grep -q "runner.distributed: this process is one of 2" "$root/plain.log" ||
   { cat "$root/plain.log"; fail "ranks without the setting: exit $rc"; }
-echo "launches: the setting without ranks and ranks without the setting both exit 2 naming runner.distributed"
+rc=0
+"$ho2" train "$config" --out "$root/eval" --set runner.evaluate_on=actor_rank > "$root/eval.log" 2>&1 || rc=$?
+[ "$rc" -eq 2 ] && grep -q "runner.evaluate_on: \"actor_rank\" evaluates on an actor rank" "$root/eval.log" ||
+  { cat "$root/eval.log"; fail "evaluation on an actor rank without ranks: exit $rc"; }
+echo "launches: the setting without ranks and ranks without the setting exit 2 naming runner.distributed," \
+  "evaluation on an actor rank without ranks naming runner.evaluate_on"

@@ -100,8 +100,18 @@ TEST_CASE("every message kind survives its round trip") {
   CHECK(decode_counter(encode_counter(-1), "x", "request") == -1);
   CHECK(decode_counter(encode_counter(123456), "x", "credit") == 123456);
 
-  Goodbye g{7, 300, 0xabcdef, 99, 0x1234};
+  EvalResult v;
+  v.env_steps = 5000;
+  v.return_mean = {12.5, -3.0};
+  v.success_rate = {1.0, 0.25};
+  const EvalResult v2 = decode_eval_result(encode_eval_result(v), 2, "actor rank 1");
+  CHECK(v2.env_steps == 5000);
+  CHECK(v2.return_mean == v.return_mean);
+  CHECK(v2.success_rate == v.success_rate);
+
+  Goodbye g{7, 300, 0xabcdef, 99, 0x1234, 3};
   const Goodbye g2 = decode_goodbye(encode_goodbye(g), "x");
+  CHECK(g2.evaluations == 3);
   CHECK(g2.episodes == 7);
   CHECK(g2.transitions == 300);
   CHECK(g2.episode_checksum == 0xabcdef);
@@ -119,7 +129,8 @@ TEST_CASE("a frame with a wrong header or length is rejected with a clear error"
   CHECK(why(bad).find("not an ho2 message") != std::string::npos);
   bad = good;
   bad[4] = 9;  // layout version 9
-  CHECK(why(bad).find("message layout version 9, this build speaks version 1") != std::string::npos);
+  CHECK(why(bad).find("message layout version 9, this build speaks version " + std::to_string(kMessageLayoutVersion)) !=
+        std::string::npos);
   bad = good;
   bad[6] = 99;  // kind 99
   CHECK(why(bad).find("unknown message kind 99") != std::string::npos);
@@ -149,6 +160,14 @@ TEST_CASE("payloads that do not fit the experiment or their own lengths are reje
             .find("a scaling of 2 dimensions for 3 observations") != std::string::npos);
   CHECK(rejection([&] { decode_counter(encode_counter(-5), "r", "credit"); }).find("credit = -5") != std::string::npos);
   CHECK(!rejection([&] { decode_report(encode_report({}) + "x", "r"); }).empty());
+  EvalResult v;
+  v.return_mean = {1.0};
+  v.success_rate = {0.5};
+  CHECK(rejection([&] { decode_eval_result(encode_eval_result(v), 2, "actor rank 1"); })
+            .find("an evaluation of 1 tasks; this experiment has 2") != std::string::npos);
+  v.success_rate = {1.5};
+  CHECK(rejection([&] { decode_eval_result(encode_eval_result(v), 1, "actor rank 1"); })
+            .find("a success rate outside [0, 1]") != std::string::npos);
 }
 
 TEST_CASE("10,000 mutated frames: each is rejected with a message or decodes to a valid episode") {

@@ -23,6 +23,10 @@ constexpr SettingSpec kRunner[] = {
      "none: one process; mpi: launched by mpirun/srun, rank 0 learns, the other ranks run the actors "
      "(docs/distributed.md)",
      "none|mpi"},
+    {"evaluate_on", SettingType::String, "\"learner\"", 0, 0,
+     "learner: evaluations run on the learner's process (rank 0); actor_rank: on actor rank 1 of a distributed run, "
+     "beside its actors (the final evaluation stays on rank 0)",
+     "learner|actor_rank"},
     {"env_steps", SettingType::Int, "100000", 1, 1e12, "environment steps to train for", nullptr},
     {"learner_steps_per_env_step", SettingType::Float, "0.125", 0, 1000,
      "learner steps per environment step (the replay ratio)", nullptr},

@@ -14,7 +14,8 @@ using Reader = ByteReader<MessageError>;
 bool known(std::uint16_t kind) {
   switch (static_cast<MessageKind>(kind)) {
     case MessageKind::Episode: case MessageKind::Report: case MessageKind::ParamRequest: case MessageKind::Goodbye:
-    case MessageKind::Failure: case MessageKind::Params: case MessageKind::Grant: case MessageKind::Stop:
+    case MessageKind::Failure: case MessageKind::EvalResult: case MessageKind::Params: case MessageKind::Grant:
+    case MessageKind::Stop: case MessageKind::EvalRequest:
       return true;
   }
   return false;
@@ -189,12 +190,38 @@ std::int64_t decode_counter(std::string_view payload, const std::string& sender,
   return v;
 }
 
+std::string encode_eval_result(const EvalResult& e) {
+  ByteWriter w;
+  w.pod(e.env_steps);
+  w.pod(static_cast<std::uint64_t>(e.return_mean.size()));
+  write_array(w, e.return_mean);
+  write_array(w, e.success_rate);
+  return std::move(w.str());
+}
+
+EvalResult decode_eval_result(std::string_view payload, int num_tasks, const std::string& sender) {
+  Reader r(payload, "evaluation from " + sender, "message");
+  EvalResult e;
+  e.env_steps = r.counter("env steps");
+  const std::size_t tasks = r.count(2 * sizeof(double), "tasks");
+  if (tasks != static_cast<std::size_t>(num_tasks))
+    r.corrupt("an evaluation of " + std::to_string(tasks) + " tasks; this experiment has " + std::to_string(num_tasks));
+  read_array(r, e.return_mean, tasks);
+  read_array(r, e.success_rate, tasks);
+  for (std::size_t k = 0; k < tasks; ++k)
+    if (!std::isfinite(e.return_mean[k]) || !(e.success_rate[k] >= 0 && e.success_rate[k] <= 1))
+      r.corrupt("task " + std::to_string(k) + ": a non-finite return or a success rate outside [0, 1]");
+  expect_done(r, "evaluation");
+  return e;
+}
+
 std::string encode_goodbye(const Goodbye& g) {
   ByteWriter w;
   for (std::int64_t v : {g.episodes, g.transitions}) w.pod(v);
   w.pod(g.episode_checksum);
   w.pod(g.params_version);
   w.pod(g.params_checksum);
+  w.pod(g.evaluations);
   return std::move(w.str());
 }
 
@@ -207,6 +234,7 @@ Goodbye decode_goodbye(std::string_view payload, const std::string& sender) {
   g.params_version = r.pod<std::int64_t>();
   if (g.params_version < -1 || g.params_version > kMaxCounter) r.corrupt("parameter version");
   g.params_checksum = r.pod<std::uint64_t>();
+  g.evaluations = r.counter("evaluations");
   expect_done(r, "goodbye");
   return g;
 }

@@ -28,6 +28,8 @@ class LearnerEndpoint {
   // The published policy's version; its parameters (serialised) when newer than `have`.
   virtual std::int64_t published_version() const = 0;
   virtual ParamsMessage published_params() const = 0;
+  // An evaluation an actor rank ran (runner.evaluate_on = "actor_rank").
+  virtual void evaluated(const EvalResult& result) = 0;
   // A fault on an actor rank or in the transport: ends the run as a plugin's fault would.
   virtual void fail(const std::string& message) = 0;
 };
@@ -46,6 +48,9 @@ class RemoteActors {
   virtual int ranks() const = 0;  // actor ranks
   // Every actor rank's row since the previous call (called from the trainer's thread).
   virtual std::vector<RankRow> take_rows() = 0;
+  // Asks actor rank 1 to evaluate the newest published policy, labelled `env_steps`
+  // (sent with those parameters; answered through LearnerEndpoint::evaluated).
+  virtual void request_evaluation(std::int64_t env_steps) = 0;
   // Starts serving `learner` from a thread of its own.
   virtual void start(LearnerEndpoint& learner) = 0;
   // Tells every actor rank to stop, takes what they still send, checks their

@@ -34,6 +34,7 @@ class RunLog {
 
   void add(const ActorStats& since_last);
   void add(const EvalResult& evaluation) { pending_eval_ = evaluation; }
+  bool eval_pending() const { return pending_eval_.has_value(); }
   bool row_pending(std::int64_t env_steps) const { return pending_eval_ || last_row_env_ != env_steps; }
 
   // The run as the row describes it.

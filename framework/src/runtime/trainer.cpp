@@ -55,6 +55,10 @@ void check_distribution(const ExperimentConfig& config, bool remote) {
     throw ConfigError({config.diagnostic("runner.distributed",
                                          "\"mpi\" needs an MPI launch of 2 or more ranks, e.g. `mpirun -n 3 ho2 train "
                                          "CONFIG` (docs/distributed.md); remove the setting to train in one process")});
+  if (!remote && config.runner.get_string("evaluate_on") == "actor_rank")
+    throw ConfigError({config.diagnostic("runner.evaluate_on",
+                                         "\"actor_rank\" evaluates on an actor rank of a distributed run: set "
+                                         "runner.distributed = \"mpi\" or remove the setting")});
   if (remote && config.runner.get_string("mode") == "sync")
     throw ConfigError({config.diagnostic("runner.mode", "a distributed run is async: set runner.mode = \"async\"")});
 }
@@ -70,7 +74,9 @@ class Run final : private LearnerEndpoint, private ActorHost {
       RemoteActors* remote)
       : experiment_(config), dir_(dir), runner_(experiment_.config().runner), env_(experiment_.env()),
         replay_(env_, runner_.get_int("replay_capacity")), normalization_(runner_, env_.observation_size),
-        intake_(replay_, normalization_.statistics()), remote_(remote), published_(experiment_.make_policy()),
+        intake_(replay_, normalization_.statistics()), remote_(remote),
+        evaluate_remotely_(remote && runner_.get_string("evaluate_on") == "actor_rank"),
+        published_(experiment_.make_policy()),
         evaluator_(experiment_, static_cast<int>(runner_.get_int("eval_episodes")),
                    runner_.get_string("eval_action") == "mean"),
         // A distributed run's actors live on the other ranks (runner.actors on each).
@@ -102,6 +108,7 @@ class Run final : private LearnerEndpoint, private ActorHost {
     try {
       if (runner_.get_string("mode") == "sync") run_sync(budget);
       else run_async(budget);
+      take_remote_evaluations();
       summary.interrupted = g_stop.load() || time_up();
       if (evaluations_.empty() || evaluations_.back().env_steps != env_steps_) evaluate();
       if (log_->row_pending(env_steps_)) log_row();
@@ -183,9 +190,11 @@ class Run final : private LearnerEndpoint, private ActorHost {
   // ---- periodic work ----
   void periodic(bool sync) {
     if (env_steps_ >= next_eval_) {
-      evaluate();
+      if (evaluate_remotely_) remote_->request_evaluation(env_steps_);
+      else evaluate();
       next_eval_ = next_multiple(env_steps_, runner_.get_int("eval_every"));
     }
+    take_remote_evaluations();
     if (env_steps_ >= next_log_) {
       log_row();
       next_log_ = next_multiple(env_steps_, runner_.get_int("log_every"));
@@ -199,10 +208,25 @@ class Run final : private LearnerEndpoint, private ActorHost {
     published_.copy_to(evaluator_);  // only the copy is locked: the episodes run unlocked
     // Watched step by step: the observer sees each step begin.
     Watchdog::Call call(*watchdog_, evaluation_place(), env_steps_);
-    evaluations_.push_back(evaluator_.run(env_steps_, [&](const EvalStep&) { call.restart(env_steps_); }));
-    log_->add(evaluations_.back());
+    record(evaluator_.run(env_steps_, [&](const EvalStep&) { call.restart(env_steps_); }));
+  }
+  // Each evaluation in a metrics row of its own: one still waiting for its row gets it now.
+  void record(const EvalResult& evaluation) {
+    if (log_->eval_pending()) log_row();
+    evaluations_.push_back(evaluation);
+    log_->add(evaluation);
     write_learning_curves(dir_ / "learning_curves.svg", experiment_.config().experiment.get_string("name"),
                           env_.task_names, evaluations_);
+  }
+  // Those an actor rank ran since the last call: in the first metrics row after they
+  // arrived, at the env step each was asked for in learning_curves.svg.
+  void take_remote_evaluations() {
+    std::vector<EvalResult> arrived;
+    {
+      std::lock_guard lock(remote_mutex_);
+      arrived.swap(remote_evaluations_);
+    }
+    for (const EvalResult& e : arrived) record(e);
   }
   // What the actors here and on other ranks counted since the last drain.
   ActorStats drain_actor_stats() {
@@ -429,6 +453,10 @@ class Run final : private LearnerEndpoint, private ActorHost {
     const double ahead = (static_cast<double>(learner_->steps()) + kRatioSlack) / ratio;
     return std::min<std::int64_t>(budget, start + static_cast<std::int64_t>(std::floor(ahead)));
   }
+  void evaluated(const EvalResult& result) override {
+    std::lock_guard lock(remote_mutex_);
+    remote_evaluations_.push_back(result);
+  }
   std::int64_t published_version() const override { return published_.version(); }
   ParamsMessage published_params() const override { return published_.message(); }
   void fail(const std::string& message) override {
@@ -447,6 +475,7 @@ class Run final : private LearnerEndpoint, private ActorHost {
   RunNormalization normalization_;
   ReplayIntake intake_;
   RemoteActors* remote_;  // a distributed run's actor ranks; null: the actors are threads here
+  bool evaluate_remotely_;  // runner.evaluate_on = "actor_rank"
   PolicyStore published_;  // the learner's policy as actors and the evaluation use it
   Evaluator evaluator_;
   ActorPool actors_;
@@ -468,6 +497,7 @@ class Run final : private LearnerEndpoint, private ActorHost {
     std::int64_t steps = 0;
     double staleness_sum = 0;
   } remote_row_;
+  std::vector<EvalResult> remote_evaluations_;  // arrived, not yet recorded (under remote_mutex_)
   std::mutex remote_mutex_;
   FirstFailure failure_;  // async: the first exception of an actor or the learner thread
   // Last: its thread reads what the members above hold, and is joined first.

@@ -1,8 +1,8 @@
 #pragma once
 // The messages of a distributed run (runner.distributed = "mpi", docs/distributed.md)
 // as bytes: what actor ranks send the learner (finished episodes, step reports,
-// parameter requests, a goodbye, a failure) and what it sends them (parameters,
-// credits, stop). Each is one frame:
+// parameter requests, evaluation results, a goodbye, a failure) and what it sends
+// them (parameters, credits, evaluation requests, stop). Each is one frame:
 //   magic "HO2M" (4 bytes), u16 layout version, u16 kind, u64 payload bytes,
 //   u64 FNV-1a checksum of the payload, then the payload (little-endian fields).
 // Readers check every size against the bytes there before they allocate, so a
@@ -15,12 +15,13 @@
 
 #include "ho2/env_spec.hpp"
 #include "ho2/runtime/actor.hpp"
+#include "ho2/runtime/evaluator.hpp"
 #include "ho2/runtime/observation_normalizer.hpp"
 #include "ho2/runtime/replay.hpp"
 
 namespace ho2 {
 
-inline constexpr std::uint16_t kMessageLayoutVersion = 1;
+inline constexpr std::uint16_t kMessageLayoutVersion = 2;
 inline constexpr std::size_t kMessageHeaderBytes = 24;
 
 enum class MessageKind : std::uint16_t {
@@ -30,10 +31,12 @@ enum class MessageKind : std::uint16_t {
   ParamRequest = 3,
   Goodbye = 4,
   Failure = 5,
+  EvalResult = 6,
   // learner -> actor rank
   Params = 16,
   Grant = 17,
   Stop = 18,
+  EvalRequest = 19,
 };
 
 // A frame's kind and payload; the payload views the bytes unframe() was given.
@@ -71,6 +74,7 @@ struct Goodbye {
   std::uint64_t episode_checksum = 0;  // sum of episode_checksum() of the episodes sent
   std::int64_t params_version = -1;    // -1: none received
   std::uint64_t params_checksum = 0;   // fnv1a of its parameters, saved again after loading
+  std::int64_t evaluations = 0;        // evaluation results sent
 };
 
 std::string encode_episode(const Episode& episode);
@@ -89,6 +93,11 @@ ParamsMessage decode_params(std::string_view payload, int observation_size, cons
 // rank may have taken, cumulative) carry one counter.
 std::string encode_counter(std::int64_t value);
 std::int64_t decode_counter(std::string_view payload, const std::string& sender, const char* what);
+
+// EvalRequest carries a counter (the env step to evaluate at); EvalResult the
+// evaluation, whose tasks are checked against the experiment's `num_tasks`.
+std::string encode_eval_result(const EvalResult& result);
+EvalResult decode_eval_result(std::string_view payload, int num_tasks, const std::string& sender);
 
 std::string encode_goodbye(const Goodbye& goodbye);
 Goodbye decode_goodbye(std::string_view payload, const std::string& sender);

@@ -24,6 +24,9 @@ ActorRank::ActorRank(const ExperimentConfig& config, const MpiSession& session, 
       params_(experiment_.make_policy()),
       actors_(experiment_, static_cast<int>(config.runner.get_int("actors")),
               (session.rank() - 1) * static_cast<int>(config.runner.get_int("actors")), *this, " of its rank") {
+  if (session.rank() == 1 && config.runner.get_string("evaluate_on") == "actor_rank")
+    evaluator_ = std::make_unique<Evaluator>(experiment_, static_cast<int>(config.runner.get_int("eval_episodes")),
+                                             config.runner.get_string("eval_action") == "mean");
   if (start_env_steps <= 0) return;
   const int first = (session.rank() - 1) * static_cast<int>(actors_.size());
   for (std::size_t i = 0; i < actors_.size(); ++i)
@@ -93,9 +96,37 @@ void ActorRank::handle(const Frame& f) {
     case MessageKind::Params:
       load_params(decode_params(f.payload, experiment_.env().observation_size, from));
       return;
+    case MessageKind::EvalRequest:
+      if (!evaluator_) throw MessageError("message from rank 0: an evaluation request to a rank that does not evaluate");
+      evaluation_due_ = decode_counter(f.payload, from, "evaluation request");
+      return;
     default:
       throw MessageError("message from rank 0: kind " + std::to_string(static_cast<int>(f.kind)) +
                          " is not one an actor rank reads");
+  }
+}
+
+// Evaluates the parameters held when a request is taken up (rank 0 sends its newest
+// before each request); a request that arrives during an evaluation waits for it,
+// and only the newest of several waits.
+void ActorRank::evaluation_loop() {
+  while (!threads_done_.load()) {
+    const std::int64_t due = evaluation_due_.exchange(-1);
+    if (due < 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    params_.copy_to(*evaluator_);
+    EvalResult result;
+    try {
+      result = evaluator_->run(due);
+    } catch (const std::exception& e) {
+      record_failure("the evaluation at env step " + std::to_string(due) + ": " + e.what());
+      return;
+    }
+    std::lock_guard lock(outbox_mutex_);
+    ++sent_.evaluations;
+    outbox_.push_back(frame(MessageKind::EvalResult, encode_eval_result(result)));
   }
 }
 
@@ -134,6 +165,7 @@ int ActorRank::run() {
           actor_failed();
         }
       });
+    if (evaluator_) threads.spawn([this] { evaluation_loop(); });
     while (!stop) {
       try {
         while (auto message = mailbox_.poll()) {

@@ -4,6 +4,8 @@
 // sent, taking env steps only against the credit it granted; the main thread moves
 // the messages. Its actors' seeds derive from their index over all ranks, and on a
 // resumed run also from the env step it resumes at, so no episode seed repeats.
+// With runner.evaluate_on = "actor_rank", rank 1 also runs the evaluations rank 0
+// asks for, in a thread beside its actors.
 #include <atomic>
 #include <cstdint>
 #include <deque>
@@ -15,6 +17,7 @@
 #include "ho2/experiment_config.hpp"
 #include "ho2/runtime/actor.hpp"
 #include "ho2/runtime/actor_messages.hpp"
+#include "ho2/runtime/evaluator.hpp"
 #include "ho2/runtime/experiment.hpp"
 #include "../../actor_pool.hpp"
 #include "../../policy_store.hpp"
@@ -35,7 +38,8 @@ class ActorRank final : private EpisodeSink, private ActorHost {
   void stepped(std::size_t actor, std::int64_t version) override;
   void actor_failed() override;
   bool stopping() const override { return threads_done_.load(); }
-  void handle(const Frame& message);  // a grant or parameters
+  void handle(const Frame& message);  // a grant, parameters or an evaluation request
+  void evaluation_loop();
   void load_params(const ParamsMessage& params);
   void send_outbox();
   void send_report();
@@ -48,6 +52,9 @@ class ActorRank final : private EpisodeSink, private ActorHost {
   std::int64_t policy_refresh_;
   PolicyStore params_;  // the learner's newest parameters as received
   ActorPool actors_;
+  // runner.evaluate_on = "actor_rank", on rank 1: evaluations in a thread of their own.
+  std::unique_ptr<Evaluator> evaluator_;
+  std::atomic<std::int64_t> evaluation_due_{-1};  // the env step of a request not started yet
 
   std::atomic<std::int64_t> granted_{0}, claimed_{0};
   std::atomic<bool> threads_done_{false};

@@ -49,7 +49,10 @@ void LearnerHub::serve() {
         handle(*message);
         busy = true;
       }
-      if (!stopping_) grant_credit();
+      if (!stopping_) {
+        grant_credit();
+        send_evaluation_request();
+      }
       else if (!stop_sent_) {
         for (int r = 1; r < session_.size(); ++r) mailbox_.send(r, frame(MessageKind::Stop, {}));
         stop_sent_ = true;
@@ -105,28 +108,37 @@ void LearnerHub::handle(const Received& m) {
       // After Stop a rank reads no more: parameters sent then would not be the ones it holds.
       if (learner_ && !stop_sent_) answer_params_request(m.source, decode_counter(f.payload, from, "parameter request"));
       return;
+    case MessageKind::EvalResult: {
+      ++rank.evaluations;
+      if (!learner_) return;
+      learner_->evaluated(decode_eval_result(f.payload, learner_->env().num_tasks(), from));
+      return;
+    }
     case MessageKind::Goodbye:
       check_goodbye(m.source, decode_goodbye(f.payload, from));
       return;
     case MessageKind::Failure:
       fail(std::string(f.payload));
       return;
-    case MessageKind::Params: case MessageKind::Grant: case MessageKind::Stop:
+    case MessageKind::Params: case MessageKind::Grant: case MessageKind::Stop: case MessageKind::EvalRequest:
       break;
   }
   throw MessageError("message from " + from + ": a kind only the learner sends (" +
                      std::to_string(static_cast<int>(f.kind)) + ")");
 }
 
-// The newest parameters, or an empty answer when the rank holds them already; each
-// version is serialised and framed once, however many ranks ask.
+// The newest parameters, or an empty answer when the rank holds them already.
 void LearnerHub::answer_params_request(int r, std::int64_t have) {
-  const std::int64_t newest = learner_->published_version();
-  if (have >= newest) {
+  if (have >= learner_->published_version()) {
     mailbox_.send(r, frame(MessageKind::Params, encode_params({have, {}, {}})));
     return;
   }
-  if (params_frame_version_ != newest) {
+  send_newest_params(r);
+}
+
+// Each version is serialised and framed once, however many ranks ask.
+void LearnerHub::send_newest_params(int r) {
+  if (params_frame_version_ != learner_->published_version()) {
     const ParamsMessage p = learner_->published_params();
     params_frame_ = frame(MessageKind::Params, encode_params(p));
     params_frame_version_ = p.version;
@@ -136,6 +148,15 @@ void LearnerHub::answer_params_request(int r, std::int64_t have) {
   rank.params_version = params_frame_version_;
   rank.params_checksum = params_frame_checksum_;
   mailbox_.send(r, params_frame_);
+}
+
+// The evaluating rank gets the newest parameters first (unless it holds them), so it
+// evaluates the policy as published when the evaluation came due.
+void LearnerHub::send_evaluation_request() {
+  const std::int64_t due = evaluation_due_.exchange(-1);
+  if (due < 0 || !learner_) return;
+  if (ranks_[static_cast<std::size_t>(kEvaluatingRank)].params_version < learner_->published_version()) send_newest_params(kEvaluatingRank);
+  mailbox_.send(kEvaluatingRank, frame(MessageKind::EvalRequest, encode_counter(due)));
 }
 
 // What the rank says it sent and holds against what arrived and was sent to it: a
@@ -157,11 +178,18 @@ void LearnerHub::check_goodbye(int r, const Goodbye& g) {
          std::to_string(rank.params_version) + " (checksum " + std::to_string(rank.params_checksum) + ")");
     return;
   }
+  if (g.evaluations != rank.evaluations) {
+    fail(name(r) + " sent " + std::to_string(g.evaluations) + " evaluations, the learner received " +
+         std::to_string(rank.evaluations));
+    return;
+  }
   const double staleness = rank.used > 0 ? rank.staleness_sum / static_cast<double>(rank.used) : 0.0;
   std::cerr << "\ndistributed: " << name(r) << ": " << rank.used << " env steps, mean policy staleness " << staleness
             << " learner steps; " << rank.episodes << " episodes, " << rank.transitions
             << " transitions received, checksums match; it acts with the parameters of learner step "
-            << rank.params_version << ", as sent\n";
+            << rank.params_version << ", as sent";
+  if (rank.evaluations > 0) std::cerr << "; it ran " << rank.evaluations << " evaluations";
+  std::cerr << "\n";
 }
 
 // Credit in steps of `credit_` to every rank that has used half of what it holds,

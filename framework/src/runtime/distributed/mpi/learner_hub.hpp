@@ -27,6 +27,7 @@ class LearnerHub final : public RemoteActors {
 
   int ranks() const override { return session_.size() - 1; }
   std::vector<RankRow> take_rows() override;
+  void request_evaluation(std::int64_t env_steps) override { evaluation_due_ = env_steps; }
   void start(LearnerEndpoint& learner) override;
   void stop() override;
 
@@ -40,11 +41,16 @@ class LearnerHub final : public RemoteActors {
     std::uint64_t checksum = 0;
     std::int64_t params_version = -1;  // the last parameters sent to it
     std::uint64_t params_checksum = 0;
+    std::int64_t evaluations = 0;
     bool said_goodbye = false;
   };
+  // The rank that evaluates when runner.evaluate_on = "actor_rank".
+  static constexpr int kEvaluatingRank = 1;
   void serve();
   void handle(const Received& message);
   void answer_params_request(int rank, std::int64_t have);
+  void send_newest_params(int rank);
+  void send_evaluation_request();
   void check_goodbye(int rank, const Goodbye& goodbye);
   void grant_credit();
   bool all_said_goodbye() const;
@@ -61,6 +67,7 @@ class LearnerHub final : public RemoteActors {
   std::uint64_t params_frame_checksum_ = 0;
   std::mutex rows_mutex_;
   std::atomic<bool> stopping_{false};
+  std::atomic<std::int64_t> evaluation_due_{-1};  // the env step of a request not sent yet
   bool stop_sent_ = false;
   int next_rank_ = 0;  // the actor rank grant_credit() asks first next time
   bool stopped_ = false;
