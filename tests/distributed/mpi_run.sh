@@ -27,6 +27,10 @@ trap 'rm -rf "$root"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 mpi() { local n=$1; shift; "$mpiexec" "${flags[@]}" -n "$n" "$@"; }
 distributed=(--set runner.distributed=mpi --set runner.mode=async)
+# Under AddressSanitizer (./ho2.sh test --sanitize address,undefined) the ranks run
+# without leak checks: Open MPI keeps allocations until exit, which LeakSanitizer
+# reports as leaks of the program; address and undefined-behaviour checks stay on.
+if [ -n "${ASAN_OPTIONS:-}" ]; then export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"; fi
 
 # The pid of rank $2 among the ho2 processes of run folder $1 (from each one's environment).
 rank_pid() {

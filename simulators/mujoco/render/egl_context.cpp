@@ -3,6 +3,7 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <dlfcn.h>
+#include <link.h>
 
 #include <cstdio>
 #include <mutex>
@@ -25,6 +26,22 @@ F egl_function(const char* name) {
   return reinterpret_cast<F>(eglGetProcAddress(name));
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// eglTerminate unloads Mesa's DRI driver, and what the driver allocated for itself
+// and never freed then looks lost to LeakSanitizer, with no module left to name or
+// suppress: AddressSanitizer builds keep every loaded *_dri.so for the process's life.
+void keep_dri_drivers_loaded() {
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void*) {
+        const std::string name = info->dlpi_name ? info->dlpi_name : "";
+        if (name.size() > 7 && name.compare(name.size() - 7, 7, "_dri.so") == 0)
+          dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+        return 0;
+      },
+      nullptr);
+}
+#endif
+
 EGLDisplay open_display() {
   // MuJoCo's GL loader looks for eglGetProcAddress in the global symbol scope, which a
   // plugin's own dependencies are not part of: promote libEGL there.
@@ -42,6 +59,9 @@ EGLDisplay open_display() {
   if (display == EGL_NO_DISPLAY) fail("no surfaceless EGL display and no EGL device");
   EGLint major = 0, minor = 0;
   if (!eglInitialize(display, &major, &minor)) fail("eglInitialize failed");
+#if defined(__SANITIZE_ADDRESS__)
+  keep_dri_drivers_loaded();
+#endif
   return display;
 }
 
