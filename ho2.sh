@@ -43,9 +43,6 @@ use_sanitizer() {
   export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:strict_string_checks=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
   export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
-  # llvmpipe renders on the calling thread: fewer threads for LeakSanitizer to stop at
-  # exit (one of its scans crashed, "Tracer caught signal 11", with them running).
-  export LP_NUM_THREADS=${LP_NUM_THREADS:-0}
   # libgomp is not built with TSan: one OpenMP thread keeps its barriers out of the reports.
   [ "$SANITIZE" = thread ] && export OMP_NUM_THREADS=1
   return 0
