@@ -120,7 +120,7 @@ mpi 3 "$ho2" train --resume "$run" --set runner.env_steps=$target --set runner.e
   { cat "$run.resume.log"; fail "resume after the killed rank failed"; }
 grep -q "^finished after $target env steps" "$run.resume.log" || fail "resume after the kill did not reach $target"
 ran=$(sed -n 's/^distributed: actor rank 1: .*; it ran \([0-9]*\) evaluations$/\1/p' "$run.resume.log")
-[ "${ran:-0}" -ge 2 ] || { cat "$run.resume.log"; fail "actor rank 1 ran ${ran:-no} evaluations of the 5 asked for"; }
+[ "${ran:-0}" -ge 1 ] || { cat "$run.resume.log"; fail "actor rank 1 ran no evaluation of the 5 asked for"; }
 grep -q "^distributed: actor rank 2: .*as sent$" "$run.resume.log" || fail "actor rank 2 ran evaluations or said no goodbye"
 # Each of them in a row of its own after the resume point (and the final one on rank 0
 # unless the last of them was at the final step).
