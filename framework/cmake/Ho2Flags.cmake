@@ -17,8 +17,8 @@ endif()
 # HO2_SANITIZE: "address,undefined" (ASan + UBSan) or "thread" (TSan), empty for
 # none. Every error halts the program (-fno-sanitize-recover), so a finding fails
 # its test instead of scrolling past; -g1 gives the reports file and line. -O1
-# (after the build type's -O3, so it wins) is the sanitizers' recommended level and
-# halves the instrumented build's compile time, which .ci/run pays on every run.
+# (after the build type's -O3, so it wins) is the sanitizers' recommended level, and
+# compiles faster than -O3.
 if(HO2_SANITIZE)
   if(NOT HO2_SANITIZE MATCHES "^(address,undefined|undefined,address|address|undefined|thread)$")
     message(FATAL_ERROR "HO2_SANITIZE=${HO2_SANITIZE}: expected address,undefined, address, undefined or thread")

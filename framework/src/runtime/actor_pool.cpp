@@ -87,6 +87,10 @@ void ActorPool::save(CheckpointState& state) {
   }
 }
 
+void ActorPool::start_streams_at(std::int64_t env_steps) {
+  for (auto& a : actors_) a->start_stream_at(env_steps);
+}
+
 // (A run resumed with another actor count continues, but no longer equals an
 // uninterrupted one.)
 void ActorPool::restore(const CheckpointState& state) {

@@ -63,6 +63,8 @@ class ActorPool {
   // The actors the checkpoint and this pool have in common continue their random
   // streams; further ones start as a fresh run's actors of their index would.
   void restore(const CheckpointState& state);
+  // Every actor's Actor::start_stream_at(env_steps): those of a resumed actor rank.
+  void start_streams_at(std::int64_t env_steps);
 
  private:
   void refresh(std::size_t i, const PolicyStore& policy, std::int64_t refresh_every);

@@ -355,14 +355,18 @@ class Run final : private LearnerEndpoint, private ActorHost {
     env_steps_ = std::min(claimed_steps_.load(), budget);
     learn_start_ = learn_start_atomic_.load();
   }
-  // Work of an actor or the learner thread; its exception becomes the run's failure
-  // and stops the threads.
+  // In a catch block: the exception becomes the run's failure and stops the threads.
+  void capture_failure() {
+    failure_.capture_current();
+    threads_done_ = true;
+  }
+  // Work of an actor or the learner thread; its exception becomes the run's failure.
   bool run_or_fail(const std::function<void()>& work) {
     try {
       work();
       return true;
     } catch (...) {
-      actor_failed();
+      capture_failure();
       return false;
     }
   }
@@ -403,10 +407,7 @@ class Run final : private LearnerEndpoint, private ActorHost {
     return {Claim::Step, step + 1};
   }
   void stepped(std::size_t, std::int64_t) override { start_learning_when_filled(); }
-  void actor_failed() override {
-    failure_.capture_current();
-    threads_done_ = true;
-  }
+  void actor_failed() override { capture_failure(); }
   bool stopping() const override { return threads_done_.load(std::memory_order_relaxed); }
 
   // ---- remote actors (LearnerEndpoint), called from the transport's thread ----
@@ -463,7 +464,7 @@ class Run final : private LearnerEndpoint, private ActorHost {
     try {
       throw PluginFault(message);  // run() adds what the run leaves on disk
     } catch (...) {
-      actor_failed();
+      capture_failure();
     }
   }
 

@@ -60,6 +60,9 @@ class Actor {
   std::array<std::uint64_t, 4> rng_state() const { return rng_.state(); }
   std::int64_t episode_count() const { return episode_count_; }
   void restore(const std::array<std::uint64_t, 4>& rng_state, std::int64_t episode_count);
+  // Before the first step: its stream split once more by `env_steps`, so an actor that
+  // joins a run resumed at `env_steps` (an actor rank's) repeats no episode seed.
+  void start_stream_at(std::int64_t env_steps) { rng_ = rng_.split(static_cast<std::uint64_t>(env_steps)); }
 
  private:
   void begin_episode();

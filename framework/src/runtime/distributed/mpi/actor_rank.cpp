@@ -27,14 +27,7 @@ ActorRank::ActorRank(const ExperimentConfig& config, const MpiSession& session, 
   if (session.rank() == 1 && config.runner.get_string("evaluate_on") == "actor_rank")
     evaluator_ = std::make_unique<Evaluator>(experiment_, static_cast<int>(config.runner.get_int("eval_episodes")),
                                              config.runner.get_string("eval_action") == "mean");
-  if (start_env_steps <= 0) return;
-  const int first = (session.rank() - 1) * static_cast<int>(actors_.size());
-  for (std::size_t i = 0; i < actors_.size(); ++i)
-    actors_.actor(i).restore(Rng(experiment_.seed())
-                                 .split(1000 + static_cast<std::uint64_t>(first) + i)
-                                 .split(static_cast<std::uint64_t>(start_env_steps))
-                                 .state(),
-                             0);
+  if (start_env_steps > 0) actors_.start_streams_at(start_env_steps);
 }
 
 std::string ActorRank::name() const { return "actor rank " + std::to_string(session_.rank()) + " (" + session_.host() + ")"; }
