@@ -138,7 +138,7 @@ std::vector<float> policy_actions(const ho2::Experiment& experiment, int steps) 
   for (int t = 0; t < steps; ++t) {
     const std::span<float> a(actions.data() + static_cast<std::size_t>(t * spec.action_size),
                              static_cast<std::size_t>(spec.action_size));
-    policy.act(obs, static_cast<int>(episode % static_cast<std::uint64_t>(spec.num_tasks())), state, rng, false, a);
+    policy.act({obs}, static_cast<int>(episode % static_cast<std::uint64_t>(spec.num_tasks())), state, rng, false, a);
     const ho2::StepResult r = sim->step(a, obs, rewards);
     if (r.terminated || r.truncated) {
       ++episode;
@@ -196,7 +196,7 @@ Rate policy_loop_rate(const ho2::Experiment& experiment, double seconds) {
   sim->reset(episode, 0, obs);
   return rate(seconds, [&] {
     for (int i = 0; i < kBlock; ++i) {
-      policy.act(obs, static_cast<int>(episode % static_cast<std::uint64_t>(spec.num_tasks())), state, rng, false, action);
+      policy.act({obs}, static_cast<int>(episode % static_cast<std::uint64_t>(spec.num_tasks())), state, rng, false, action);
       const ho2::StepResult r = sim->step(action, obs, rewards);
       if (r.terminated || r.truncated) {
         ++episode;
@@ -257,12 +257,12 @@ ActCost act_cost(const ho2::Experiment& experiment, double seconds) {
   sim->reset(1, 0, obs);
   ho2::OptionState state;
   ho2::Rng rng(3);
-  policy.act(obs, 0, state, rng, false, action);
+  policy.act({obs}, 0, state, rng, false, action);
   const std::int64_t allocations = g_allocations.load();
   std::int64_t calls = 0;
   const double cpu = thread_cpu_seconds();
   rate(seconds, [&] {
-    for (int i = 0; i < kBlock; ++i) policy.act(obs, 0, state, rng, false, action);
+    for (int i = 0; i < kBlock; ++i) policy.act({obs}, 0, state, rng, false, action);
     calls += kBlock;
   });
   return {1e6 * (thread_cpu_seconds() - cpu) / static_cast<double>(calls),

@@ -129,8 +129,10 @@ MpoOptimizer::MpoOptimizer(const Settings& settings, const OptimizerContext& con
       num_tasks_(std::max(1, context.env->num_tasks())),
       rng_(context.seed) {
   if (config_.critic_torso.empty()) throw std::invalid_argument("mpo: critic_torso needs at least one layer");
+  // The critic sees every observation group, camera images included (B.2).
   const mpo::CriticShape shape{context.env->observation_size, context.env->action_size, num_options_, num_tasks_,
-                               config_.critic_torso, config_.critic_head};
+                               config_.critic_torso, config_.critic_head, stacked_images(*context.env, {}),
+                               config_.critic_conv};
   Rng init = rng_.split(1);
   critic_ = std::make_unique<mpo::OptionCritic>(critic_params_, shape, init);
   target_critic_ = std::make_unique<mpo::OptionCritic>(target_critic_params_, shape, init);

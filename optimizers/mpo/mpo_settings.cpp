@@ -30,6 +30,8 @@ MpoConfig read_mpo_config(const Settings& s) {
   c.target_period = s.get_int("target_period");
   c.critic_torso = widths(s.get_int_list("critic_torso"));
   c.critic_head = widths(s.get_int_list("critic_head"));
+  c.critic_conv = {widths(s.get_int_list("critic_conv_channels")), widths(s.get_int_list("critic_conv_kernels")),
+                   widths(s.get_int_list("critic_conv_strides"))};
   c.critic_target = critic_target(s.get_string("critic_target"));
   c.n_step = static_cast<int>(s.get_int("n_step"));
   c.retrace_lambda = s.get_float("retrace_lambda");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ho2/abi.hpp"
+#include "ho2/ad/conv_torso.hpp"
 #include "ho2/settings.hpp"
 
 namespace ho2::mpo {
@@ -29,6 +30,9 @@ inline constexpr SettingSpec kMpoSettings[] = {
     {"target_period", SettingType::Int, "200", 1, kNoMax, "learner steps between copies online -> target (policy and critic)", nullptr},
     {"critic_torso", SettingType::IntList, "[256, 256]", 1, 65536, "hidden widths of the critic torso (first layer: layer norm + tanh)", nullptr},
     {"critic_head", SettingType::IntList, "[]", 1, 65536, "hidden widths of each per-task critic head", nullptr},
+    {"critic_conv_channels", SettingType::IntList, "[128, 64, 64]", 1, 4096, "output channels of each conv layer of the critic's camera-image torso (HO2 paper, B.2)", nullptr},
+    {"critic_conv_kernels", SettingType::IntList, "[4, 3, 3]", 1, 64, "square kernel size of each critic conv layer (HO2 paper, B.2)", nullptr},
+    {"critic_conv_strides", SettingType::IntList, "[2, 2, 2]", 1, 64, "stride of each critic conv layer (HO2 paper, B.2)", nullptr},
     {"critic_target", SettingType::String, "\"td0\"", 0, 0, "critic regression target", "td0|nstep|retrace"},
     {"n_step", SettingType::Int, "5", 1, 10000, "horizon of the n-step target (critic_target = \"nstep\")", nullptr},
     {"retrace_lambda", SettingType::Float, "1.0", 0.0, 1.0, "trace decay lambda of Retrace (critic_target = \"retrace\")", nullptr},
@@ -60,6 +64,7 @@ struct MpoConfig {
   std::int64_t target_period = 200;
   std::vector<int> critic_torso{256, 256};
   std::vector<int> critic_head;
+  ConvTorsoSpec critic_conv;
   CriticTarget critic_target = CriticTarget::Td0;
   int n_step = 5;
   double retrace_lambda = 1.0;

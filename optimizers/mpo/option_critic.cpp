@@ -4,10 +4,23 @@
 
 namespace ho2::mpo {
 
+namespace {
+
+template <class T>
+std::optional<BasicConvTorso<T>> make_conv(BasicParameterSet<T>& params, const CriticShape& shape, Rng& rng) {
+  if (shape.images.empty()) return std::nullopt;
+  return std::optional<BasicConvTorso<T>>(std::in_place, params, "critic.conv", shape.images.height,
+                                          shape.images.width, shape.images.channels, shape.conv, rng);
+}
+
+}  // namespace
+
 template <class T>
 BasicOptionCritic<T>::BasicOptionCritic(BasicParameterSet<T>& params, const CriticShape& shape, Rng& rng)
-    : num_options_(shape.num_options),
-      torso_(params, "critic.torso", shape.observation_size + shape.action_size + shape.num_options, shape.torso,
+    : num_options_(shape.num_options), observation_size_(shape.observation_size),
+      image_columns_(shape.images.columns), conv_(make_conv(params, shape, rng)),
+      torso_(params, "critic.torso",
+             shape.observation_size + (conv_ ? conv_->out() : 0) + shape.action_size + shape.num_options, shape.torso,
              rng, MlpOptions{Activation::Elu, true, true}) {
   int width = torso_.out();
   heads_.reserve(shape.head.size() + 1);
@@ -29,6 +42,18 @@ BasicVar<T> BasicOptionCritic<T>::action_inputs(BasicVar<T> action, std::span<co
 }
 
 template <class T>
+BasicVar<T> BasicOptionCritic<T>::state_input(BasicVar<T> observation) const {
+  if (!conv_) return observation;
+  // Observations are constants (never differentiated): the images are gathered from
+  // the value.
+  BasicTape<T>& tape = *observation.tape;
+  const BasicVar<T> images =
+      (*conv_)(tape.constant_expr(tape.value(observation)(Eigen::all, std::span<const int>(image_columns_))));
+  if (observation_size_ == 0) return images;
+  return concat_cols({slice_cols(observation, 0, observation_size_), images});
+}
+
+template <class T>
 BasicVar<T> BasicOptionCritic<T>::heads(BasicVar<T> x, std::span<const int> task) const {
   for (std::size_t i = 0; i + 1 < heads_.size(); ++i) x = elu(heads_[i](x, task));
   return heads_.back()(x, task);
@@ -38,7 +63,7 @@ template <class T>
 BasicVar<T> BasicOptionCritic<T>::operator()(BasicVar<T> observation, BasicVar<T> action, std::span<const int> option,
                                              std::span<const int> task) const {
   if (observation.rows() != action.rows()) throw std::invalid_argument("mpo critic: one action per observation needed");
-  return heads(torso_(concat_cols({observation, action_inputs(action, option, task)})), task);
+  return heads(torso_(concat_cols({state_input(observation), action_inputs(action, option, task)})), task);
 }
 
 template <class T>

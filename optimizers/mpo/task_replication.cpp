@@ -10,7 +10,7 @@ void check_batch(const SegmentBatch& in, const EnvSpec& env) {
   const auto T = static_cast<Eigen::Index>(in.steps), B = static_cast<Eigen::Index>(in.batch);
   const auto rows = static_cast<std::size_t>(T * B);
   const bool ok = T > 0 && B > 0 && in.observations.rows() == (T + 1) * B &&
-                  in.observations.cols() == env.observation_size && in.actions.rows() == T * B &&
+                  in.observations.cols() == env.input_size() && in.actions.rows() == T * B &&
                   in.actions.cols() == env.action_size && in.rewards.rows() == T * B &&
                   in.rewards.cols() == env.num_tasks() && in.options.size() == rows && in.discounts.size() == rows &&
                   in.valid.size() == rows && in.tasks.size() == static_cast<std::size_t>(B) &&
@@ -29,7 +29,7 @@ void replicate_tasks(const SegmentBatch& in, const EnvSpec& env, LearnerRows& ou
   const int BM = B * M;
   out.steps = T;
   out.batch = BM;
-  out.observations.resize(static_cast<Eigen::Index>(T + 1) * BM, env.observation_size);
+  out.observations.resize(static_cast<Eigen::Index>(T + 1) * BM, env.input_size());
   out.actions.resize(static_cast<Eigen::Index>(T) * BM, env.action_size);
   const auto rows = static_cast<std::size_t>(T) * BM;
   out.reward.resize(rows);

@@ -7,6 +7,9 @@ namespace ho2 {
 inline constexpr SettingSpec kMixturePolicySettings[] = {
     policy_settings::kTorso,
     policy_settings::kHead,
+    policy_settings::kConvChannels,
+    policy_settings::kConvKernels,
+    policy_settings::kConvStrides,
     policy_settings::kActivation,
     policy_settings::kLayerNormFirst,
     policy_settings::kNumOptions,

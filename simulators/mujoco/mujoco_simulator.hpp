@@ -21,6 +21,7 @@ class MujocoSimulator final : public Simulator {
                   std::span<float> rewards) override {
     return task_->step(action, observation, rewards);
   }
+  void observe_images(std::span<std::uint8_t> pixels) override { task_->observe_images(pixels); }
   std::vector<std::string> cameras() const override { return task_->cameras(); }
   void render(const std::string& camera, int width, int height, std::span<std::uint8_t> rgb) override {
     task_->render(camera, width, height, rgb);

@@ -23,7 +23,12 @@ int instability_warning_count(const mjData& d) {
 }  // namespace
 
 MujocoTask::MujocoTask(const Settings& settings, MujocoTaskOptions options)
-    : model_(shared_model(resolve_model_path(settings, options.model_file))), options_(std::move(options)) {
+    : model_(shared_model(resolve_model_path(settings, options.model_file))),
+      image_cameras_(settings.get_string_list("image_cameras")),
+      image_settings_{static_cast<int>(settings.get_int("image_width")), static_cast<int>(settings.get_int("image_height")),
+                      static_cast<int>(settings.get_int("image_multisamples")),
+                      static_cast<int>(settings.get_int("image_shadow_size"))},
+      options_(std::move(options)) {
   if (options_.frame_skip < 1 || options_.max_episode_steps < 1)
     throw std::invalid_argument("mujoco: frame_skip and max_episode_steps must be positive");
   install_error_handler();
@@ -32,6 +37,17 @@ MujocoTask::MujocoTask(const Settings& settings, MujocoTaskOptions options)
   valid_qpos_.resize(model_->nq);
   valid_qvel_.resize(model_->nv);
   valid_act_.resize(model_->na);
+  const std::vector<std::string> known = cameras();
+  for (const std::string& camera : image_cameras_) {
+    const auto it = std::find(known.begin(), known.end(), camera);
+    if (it == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("mujoco: image_cameras: no camera '" + camera + "' in " + options_.model_file +
+                                  " (its cameras: " + list + ")");
+    }
+    image_camera_ids_.push_back(static_cast<int>(it - known.begin()) - 1);  // "free" is -1
+  }
 }
 
 MujocoTask::~MujocoTask() { mj_deleteData(data_); }
@@ -46,6 +62,18 @@ void MujocoTask::render(const std::string& camera, int width, int height, std::s
   if (!renderer_ || renderer_->settings().width != width || renderer_->settings().height != height)
     renderer_ = std::make_unique<OffscreenRenderer>(*model_, RenderSettings{width, height});
   renderer_->render(*data_, renderer_->camera_id(camera), rgb);
+}
+
+void MujocoTask::observe_images(std::span<std::uint8_t> pixels) {
+  if (pixels.size() != static_cast<std::size_t>(spec_.image_bytes))
+    throw std::invalid_argument("mujoco: an image buffer of " + std::to_string(pixels.size()) + " bytes, the task's images take " +
+                                std::to_string(spec_.image_bytes));
+  if (image_cameras_.empty()) return;
+  if (!image_renderer_) image_renderer_ = std::make_unique<OffscreenRenderer>(*model_, image_settings_);
+  for (std::size_t i = 0; i < image_cameras_.size(); ++i) {
+    const ImageGroup& g = spec_.images[i];
+    image_renderer_->render(*data_, image_camera_ids_[i], pixels.subspan(g.offset, g.bytes()));
+  }
 }
 
 void MujocoTask::set_spec(EnvSpec spec) {
@@ -63,6 +91,7 @@ void MujocoTask::set_spec(EnvSpec spec) {
     throw std::logic_error("mujoco: action bounds must have action_size entries");
   spec.max_episode_steps = options_.max_episode_steps;
   spec.control_dt = control_dt();
+  for (const std::string& camera : image_cameras_) spec.add_image(camera, image_settings_.height, image_settings_.width);
   spec_ = std::move(spec);
   clipped_action_.assign(spec_.action_size, 0.0f);
 }

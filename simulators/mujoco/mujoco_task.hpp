@@ -52,6 +52,10 @@ class MujocoTask : public Simulator {
   std::vector<std::string> cameras() const final;
   // Through an OffscreenRenderer made on first use for this size (and kept).
   void render(const std::string& camera, int width, int height, std::span<std::uint8_t> rgb) final;
+  // The cameras of the image_cameras setting, each into its image group, through an
+  // OffscreenRenderer of its own (image_width x image_height, image_multisamples,
+  // image_shadow_size) made on first use.
+  void observe_images(std::span<std::uint8_t> pixels) final;
 
   const mjModel& model() const { return *model_; }
   const mjData& data() const { return *data_; }
@@ -60,7 +64,8 @@ class MujocoTask : public Simulator {
   MujocoTask(const Settings& settings, MujocoTaskOptions options);
 
   // Fixes the spec; max_episode_steps and control_dt are filled in from the options
-  // and the model. Action bounds default to the actuators' ctrlrange when empty.
+  // and the model, the image groups from the image settings. Action bounds default
+  // to the actuators' ctrlrange when empty.
   void set_spec(EnvSpec spec);
 
   virtual void start_episode(Rng& rng) = 0;
@@ -82,6 +87,10 @@ class MujocoTask : public Simulator {
   std::shared_ptr<const mjModel> model_;
   mjData* data_ = nullptr;
   std::unique_ptr<OffscreenRenderer> renderer_;
+  std::vector<std::string> image_cameras_;
+  std::vector<int> image_camera_ids_;
+  RenderSettings image_settings_;
+  std::unique_ptr<OffscreenRenderer> image_renderer_;
   MujocoTaskOptions options_;
   EnvSpec spec_;
   Rng rng_;

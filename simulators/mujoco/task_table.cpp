@@ -50,10 +50,20 @@ static_assert(choices_name_every_task(), "kTaskChoices must list the names of kT
 
 }  // namespace
 
-constexpr std::array<SettingSpec, 2> kCommonSettings = {{
+constexpr std::array<SettingSpec, 7> kCommonSettings = {{
     {"task", SettingType::String, "\"goto_targets\"", 0, 0, "which task to simulate", kTaskChoices},
     {"model_dir", SettingType::String, "\"\"", 0, 0,
      "folder of the MJCF model files; empty: the source tree's, else the installed one", nullptr},
+    {"image_cameras", SettingType::StringList, "[]", 0, 0,
+     "cameras whose RGB images join the observation, one image group each, named after the camera (\"free\": "
+     "MuJoCo's default view)",
+     nullptr},
+    {"image_width", SettingType::Int, "64", 4, 1024, "width of every observation image (HO2 paper, B.2: 64)", nullptr},
+    {"image_height", SettingType::Int, "64", 4, 1024, "height of every observation image (HO2 paper, B.2: 64)", nullptr},
+    {"image_multisamples", SettingType::Int, "0", 0, 16,
+     "MSAA samples of observation images (0: none; each sample multiplies the software rasteriser's cost)", nullptr},
+    {"image_shadow_size", SettingType::Int, "256", 1, 8192,
+     "shadow map size of observation images (MuJoCo's default 4096 costs more than the scene at 64x64)", nullptr},
 }};
 
 // Common settings first, then each task's own table (concat_setting_specs nests).

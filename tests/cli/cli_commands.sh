@@ -2,6 +2,7 @@
 # `ho2 check` on a misspelled key exits 2 naming line, column and the suggestion;
 # names only the built simulator knows (observation groups, runner.tasks) are checked
 # by `ho2 check` at their place, and `ho2 train` stops on them before any run folder;
+# a replay larger than the memory is refused naming the capacity that fits;
 # `ho2 plugins` lists the point mass and the template plugins; usage errors exit 2;
 # a broken plugin file exits 1 with a typed message; `describe` shows settings.
 set -uo pipefail
@@ -34,6 +35,14 @@ echo "$out" | grep -q "2 errors" || fail "check did not report both errors: $out
 out=$("$ho2" train "$tmp/groups.toml" --out "$tmp/run" 2>&1); rc=$?
 [ $rc -eq 2 ] || fail "train on an unknown observation group exited $rc, expected 2: $out"
 [ ! -e "$tmp/run" ] || fail "train created the run folder of an experiment that does not build"
+
+# A replay that cannot fit in memory is refused before any run folder, naming the
+# largest capacity that fits (1e9 slots of a pointmass transition exceed 100 GB).
+out=$("$ho2" train "$src/configs/pointmass.toml" --set runner.replay_capacity=1000000000 --out "$tmp/huge" 2>&1); rc=$?
+[ $rc -eq 2 ] || fail "train with a replay larger than memory exited $rc, expected 2: $out"
+echo "$out" | grep -q "runner.replay_capacity: 1000000000 slots of [0-9]* bytes need .* the largest capacity that fits is [0-9]*" ||
+  fail "the replay capacity refusal does not say what fits: $out"
+[ ! -e "$tmp/huge/metrics.csv" ] || fail "train started a run whose replay does not fit"
 
 out=$("$ho2" plugins 2>&1) || fail "plugins failed: $out"
 for p in pointmass template_simulator template_policy template_inference template_optimizer; do

@@ -43,6 +43,8 @@ Episode episode(int length) {
 
 void check_same(const Episode& a, const Episode& b) {
   CHECK(a.observations == b.observations);
+  CHECK(a.image_bytes == b.image_bytes);
+  CHECK(a.images == b.images);
   CHECK(a.actions == b.actions);
   CHECK(a.rewards == b.rewards);
   CHECK(a.options == b.options);
@@ -117,6 +119,19 @@ TEST_CASE("every message kind survives its round trip") {
   CHECK(g2.episode_checksum == 0xabcdef);
   CHECK(g2.params_version == 99);
   CHECK(g2.params_checksum == 0x1234);
+}
+
+TEST_CASE("an episode's camera images travel with it, and images of another size are refused") {
+  EnvSpec env = spec();
+  env.add_image("top", 2, 2);
+  Episode e = episode(4);
+  e.image_bytes = env.image_bytes;
+  for (int i = 0; i < 5 * env.image_bytes; ++i) e.images.push_back(static_cast<std::uint8_t>(i * 7));
+  check_same(decode_episode(encode_episode(e), env, "actor rank 1"), e);
+  CHECK(rejection([&] { decode_episode(encode_episode(e), spec(), "actor rank 1"); }).find("12 image bytes") !=
+        std::string::npos);
+  e.images.pop_back();
+  CHECK(!rejection([&] { decode_episode(encode_episode(e), env, "actor rank 1"); }).empty());
 }
 
 TEST_CASE("a frame with a wrong header or length is rejected with a clear error") {

@@ -234,3 +234,117 @@ TEST_CASE("network settings: defaults follow paper Table 3") {
 }
 
 }  // namespace ho2
+
+namespace ho2 {
+namespace {
+
+// proprio (3) | task (2) floats, then two 6x5 RGB cameras "front" and "side".
+EnvSpec env_with_images() {
+  EnvSpec env = env_with_groups();
+  env.groups = {{"proprio", 0, 3}, {"task", 3, 2}};
+  env.observation_size = 5;
+  env.add_image("front", 6, 5);
+  env.add_image("side", 6, 5);
+  return env;
+}
+
+OptionNetworkConfig small_conv_config() {
+  OptionNetworkConfig c;
+  c.num_options = 2;
+  c.torso = {8};
+  c.conv = {{4, 3}, {3, 2}, {1, 2}};
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("camera images: stacked channel-wise, through a conv torso, seen only by the parts that name them") {
+  const EnvSpec env = env_with_images();
+  REQUIRE(env.input_size() == 5 + 2 * 90);
+  const StackedImages both = stacked_images(env, {});
+  CHECK(both.height == 6);
+  CHECK(both.width == 5);
+  CHECK(both.channels == 6);
+  // Pixel 0: front's three channels, then side's; pixel 1 follows.
+  CHECK(std::vector<int>(both.columns.begin(), both.columns.begin() + 9) ==
+        std::vector<int>{5, 6, 7, 95, 96, 97, 8, 9, 10});
+  CHECK(stacked_images(env, {"proprio"}).empty());
+
+  OptionNetworkConfig c = small_conv_config();
+  c.option_groups = {"proprio"};
+  c.controller_groups = {"proprio", "side", "task"};
+  c.termination_groups = {"front"};
+  Net n(c, env);
+  CHECK(n.params.find("torso.conv.0.weight") == nullptr);  // the options see no image
+  CHECK(n.params.find("torso1.conv.0.weight") != nullptr);
+  CHECK(n.params.find("torso1.conv.1.weight")->value.rows() == 2 * 2 * 4);  // kernel 2, 4 channels in
+  CHECK(n.params.find("torso2.conv.0.weight")->value.rows() == 3 * 3 * 3);  // one camera: 3 channels
+  // 6x5 -> (k3, s1) 4x3 x4 -> (k2, s2) 2x1 x3 = 6 features beside proprio and task.
+  CHECK(n.params.find("torso1.0.weight")->value.rows() == 3 + 2 + 6);
+  CHECK(n.params.find("torso2.0.weight")->value.rows() == 6);
+
+  const Matrix obs = random_obs(9, 4, env.input_size()).cwiseAbs();
+  const Values base = run(n, obs);
+  Matrix side_changed = obs;
+  side_changed.middleCols(95, 90).setConstant(0.5f);
+  const Values s = run(n, side_changed);
+  CHECK(max_diff(s.mean, base.mean) == 0.f);
+  CHECK(max_diff(s.termination, base.termination) == 0.f);
+  CHECK(max_diff(s.controller, base.controller) > 0.f);
+  Matrix front_changed = obs;
+  front_changed.middleCols(5, 90).setConstant(0.5f);
+  const Values f = run(n, front_changed);
+  CHECK(max_diff(f.controller, base.controller) == 0.f);
+  CHECK(max_diff(f.termination, base.termination) > 0.f);
+
+  CHECK_THROWS_AS(run(n, random_obs(1, 2, 5)), std::invalid_argument);  // images missing
+  EnvSpec uneven = env;
+  uneven.images.back().height = 5;
+  CHECK_THROWS_AS(Net(small_conv_config(), uneven), std::invalid_argument);  // cannot stack 6x5 with 5x5
+  OptionNetworkConfig too_deep = small_conv_config();
+  too_deep.conv = {{4, 4, 4}, {3, 3, 3}, {1, 1, 1}};
+  CHECK_THROWS_AS(Net(too_deep, env), std::invalid_argument);
+}
+
+TEST_CASE("camera images: gradients of the conv torso parameters in double match finite differences") {
+  const EnvSpec env = env_with_images();
+  OptionNetworkConfig c = small_conv_config();
+  c.controller_groups = {"proprio", "front", "side"};
+  ParameterSetD params;
+  Rng rng(3);
+  OptionNetwork<double> net(params, c, env, rng);
+  MatrixD obs(3, env.input_size());
+  Rng data(5);
+  for (Eigen::Index i = 0; i < obs.size(); ++i) obs.data()[i] = data.uniform();
+  // sum(mean^2) + sum(controller logits^2): both conv torsos feed it.
+  const auto objective = [&](TapeD& tape) {
+    const OptionNetworkOutput<double> o = net.forward(tape, obs, {});
+    return sum(o.mean * o.mean) + sum(*o.controller_logits * *o.controller_logits);
+  };
+  const auto loss = [&] {
+    TapeD tape;
+    return tape.value(objective(tape))(0, 0);
+  };
+  TapeD tape;
+  params.zero_grad();
+  tape.backward(objective(tape));
+  int checked = 0;
+  for (const char* name : {"torso.conv.0.weight", "torso.conv.1.bias", "torso1.conv.0.bias", "torso1.conv.1.weight"}) {
+    ParameterD* p = params.find(name);
+    REQUIRE(p != nullptr);
+    for (Eigen::Index i = 0; i < p->value.size(); i += 3) {
+      const double keep = p->value.data()[i], eps = 1e-6;
+      p->value.data()[i] = keep + eps;
+      const double up = loss();
+      p->value.data()[i] = keep - eps;
+      const double down = loss();
+      p->value.data()[i] = keep;
+      const double numeric = (up - down) / (2 * eps), analytic = p->grad.data()[i];
+      CHECK(std::abs(numeric - analytic) <= 1e-6 + 1e-5 * std::max(std::abs(numeric), std::abs(analytic)));
+      ++checked;
+    }
+  }
+  CHECK(checked > 10);
+}
+
+}  // namespace ho2

@@ -153,9 +153,9 @@ TEST_CASE("an acting policy with a scaling acts as the unscaled one on the scale
   std::vector<float> a(static_cast<std::size_t>(experiment.env().action_size)), b = a, c = a;
   OptionState sa, sb, sc;
   Rng ra(1), rb(1), rc(1);
-  scaled.act(observation, 0, sa, ra, false, a);
-  plain.act(scaled_observation, 0, sb, rb, false, b);
-  plain.act(observation, 0, sc, rc, false, c);
+  scaled.act({observation}, 0, sa, ra, false, a);
+  plain.act({scaled_observation}, 0, sb, rb, false, b);
+  plain.act({observation}, 0, sc, rc, false, c);
   CHECK(a == b);
   CHECK(a != c);
 }

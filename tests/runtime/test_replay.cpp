@@ -164,3 +164,38 @@ TEST_CASE("bytes per transition are compact") {
   // 2 obs + 1 action + 3 rewards + 1 log-prob floats, option, flags, episode end, task.
   CHECK(replay.bytes_per_slot() == 7 * 4 + 2 + 1 + 8 + 4);
 }
+
+TEST_CASE("camera images: stored once per time step as bytes, sampled as values / 255, saved and restored") {
+  EnvSpec env = small_env();
+  env.add_image("top", 2, 1, 3);  // 6 bytes
+  ReplayBuffer replay(env, 64);
+  CHECK(replay.bytes_per_slot() == ReplayBuffer::bytes_per_slot(small_env()) + 6);
+  Episode e = make_episode(7, 5, false);
+  e.image_bytes = 6;
+  for (int t = 0; t <= 5; ++t)
+    for (int i = 0; i < 6; ++i) e.images.push_back(static_cast<std::uint8_t>(40 * t + i));
+  replay.append(e);
+  Rng rng(2);
+  SegmentBatch b;
+  replay.sample(3, 16, rng, b);
+  REQUIRE(b.observations.cols() == env.input_size());
+  for (Eigen::Index row = 0; row < b.observations.rows(); ++row) {
+    const int t = static_cast<int>(b.observations(row, 1));  // the step this row holds
+    for (int i = 0; i < 6; ++i) CHECK(b.observations(row, 2 + i) == (1.f / 255.f) * static_cast<float>(40 * t + i));
+  }
+  CHECK(replay.stored_episodes().front().images == e.images);
+
+  std::stringstream archive;
+  replay.save(archive);
+  ReplayBuffer restored(env, 64);
+  restored.load(archive);
+  CHECK(restored.stored_episodes().front().images == e.images);
+  std::stringstream again;
+  replay.save(again);
+  ReplayBuffer without_images(small_env(), 64);
+  CHECK_THROWS_AS(without_images.load(again), SerializationError);
+
+  Episode wrong = e;
+  wrong.images.pop_back();
+  CHECK_THROWS_AS(replay.append(wrong), std::invalid_argument);
+}

@@ -96,7 +96,8 @@ class GuardedBuffer {
 // rewards of every call, concatenated) for bit-wise comparison.
 struct Runner {
   Runner(const SimulatorMaker& make, const EnvSpec& spec)
-      : sim(make_simulator(make)), obs(spec.observation_size), rewards(spec.num_tasks()) {}
+      : sim(make_simulator(make)), obs(spec.observation_size), rewards(spec.num_tasks()),
+        pixels(static_cast<std::size_t>(spec.image_bytes)) {}
 
   void reset(std::uint64_t seed, int task) {
     sim->reset(seed, task, obs.prepare());
@@ -107,9 +108,15 @@ struct Runner {
     record(true);
     return r;
   }
+  // Camera images join the trace (one float per byte), so every bit-wise comparison
+  // of two runs compares their images too.
   void record(bool with_rewards) {
     auto o = obs.values();
     trace.insert(trace.end(), o.begin(), o.end());
+    if (!pixels.empty()) {
+      sim->observe_images(pixels);
+      trace.insert(trace.end(), pixels.begin(), pixels.end());
+    }
     if (with_rewards) {
       auto r = rewards.values();
       trace.insert(trace.end(), r.begin(), r.end());
@@ -119,6 +126,7 @@ struct Runner {
   SimulatorPtr sim;
   GuardedBuffer obs;
   GuardedBuffer rewards;
+  std::vector<std::uint8_t> pixels;
   std::vector<float> trace;
 };
 
@@ -165,7 +173,11 @@ std::uint64_t episode_seed(const SimulatorConformanceOptions& options, int episo
 }
 
 bool same_spec(const EnvSpec& a, const EnvSpec& b) {
-  if (a.groups.size() != b.groups.size()) return false;
+  if (a.groups.size() != b.groups.size() || a.images.size() != b.images.size()) return false;
+  for (std::size_t i = 0; i < a.images.size(); ++i)
+    if (a.images[i].name != b.images[i].name || a.images[i].bytes() != b.images[i].bytes() ||
+        a.images[i].offset != b.images[i].offset)
+      return false;
   for (std::size_t i = 0; i < a.groups.size(); ++i)
     if (a.groups[i].name != b.groups[i].name || a.groups[i].offset != b.groups[i].offset ||
         a.groups[i].size != b.groups[i].size)
@@ -173,6 +185,27 @@ bool same_spec(const EnvSpec& a, const EnvSpec& b) {
   return a.observation_size == b.observation_size && a.action_size == b.action_size &&
          a.action_low == b.action_low && a.action_high == b.action_high && a.task_names == b.task_names &&
          a.max_episode_steps == b.max_episode_steps && a.control_dt == b.control_dt;
+}
+
+// Image groups: named apart from the float groups, contiguous in the pixel buffer,
+// placed after the float observation in a network's input row.
+void check_image_groups(const EnvSpec& spec, std::set<std::string>& names, std::ostringstream& summary) {
+  int next = 0;
+  for (const auto& g : spec.images) {
+    if (g.name.empty()) fail("an image group has no name");
+    if (!names.insert(g.name).second) fail("group name '" + g.name + "' appears twice");
+    if (g.height <= 0 || g.width <= 0 || g.channels <= 0)
+      fail("image '" + g.name + "' is " + std::to_string(g.height) + "x" + std::to_string(g.width) + "x" +
+           std::to_string(g.channels));
+    if (g.offset != next || g.input_offset != spec.observation_size + next)
+      fail("image '" + g.name + "' starts at byte " + std::to_string(g.offset) + " (input column " +
+           std::to_string(g.input_offset) + "), expected " + std::to_string(next) + " (" +
+           std::to_string(spec.observation_size + next) + "): images must be contiguous and in order");
+    next += g.bytes();
+    summary << ", image " << g.name << " " << g.height << "x" << g.width << "x" << g.channels;
+  }
+  if (next != spec.image_bytes)
+    fail("images cover " + std::to_string(next) + " bytes, image_bytes is " + std::to_string(spec.image_bytes));
 }
 
 std::string check_spec_consistency(const SimulatorMaker& make, const EnvSpec& spec) {
@@ -195,6 +228,7 @@ std::string check_spec_consistency(const SimulatorMaker& make, const EnvSpec& sp
   if (next != spec.observation_size)
     fail("groups cover " + std::to_string(next) + " columns, observation_size is " +
          std::to_string(spec.observation_size));
+  check_image_groups(spec, names, summary);
   if (spec.action_size <= 0) fail("action_size must be positive");
   if (spec.action_low.size() != static_cast<std::size_t>(spec.action_size) ||
       spec.action_high.size() != static_cast<std::size_t>(spec.action_size))
@@ -559,6 +593,40 @@ std::string check_rendering(const SimulatorMaker& make, const EnvSpec& spec, con
          "wrong buffer are refused";
 }
 
+// Camera observations: after reset and after a step the images vary with the state
+// somewhere in an episode (a fixed image carries no information), and a buffer of
+// the wrong size is refused with std::invalid_argument. Without images,
+// observe_images accepts the empty buffer.
+std::string check_image_observations(const SimulatorMaker& make, const EnvSpec& spec,
+                                     const SimulatorConformanceOptions& options) {
+  Runner run(make, spec);
+  run.reset(options.seed, 0);
+  if (spec.images.empty()) {
+    run.sim->observe_images({});
+    return std::string("no camera images");
+  }
+  std::vector<std::uint8_t> wrong(run.pixels.size() + 1);
+  try {
+    run.sim->observe_images(wrong);
+    fail("observe_images accepted a buffer of " + std::to_string(wrong.size()) + " bytes for " +
+         std::to_string(spec.image_bytes));
+  } catch (const std::invalid_argument&) {
+  }
+  const std::vector<std::uint8_t> first = run.pixels;
+  Rng rng(options.seed);
+  std::vector<float> action(static_cast<std::size_t>(spec.action_size));
+  bool changed = false;
+  for (int t = 0; t < std::min(spec.max_episode_steps, 50) && !changed; ++t) {
+    random_action(rng, spec, action);
+    const StepResult r = run.step(action);
+    changed = run.pixels != first;
+    if (r.terminated || r.truncated) break;
+  }
+  if (!changed) fail("the camera images did not change in 50 steps of random actions");
+  return std::to_string(spec.images.size()) + " image group(s), " + std::to_string(spec.image_bytes) +
+         " bytes, change with the state; a wrong buffer is refused";
+}
+
 }  // namespace
 
 ConformanceReport check_simulator(const std::function<PluginPtr<Simulator>()>& make,
@@ -593,6 +661,7 @@ ConformanceReport check_simulator(const std::function<PluginPtr<Simulator>()>& m
             [&] { return check_finite_under_extreme_actions(make, spec, options); });
   run_check(report, "reset_after_termination", [&] { return check_reset_after_termination(make, spec, options); });
   run_check(report, "rendering", [&] { return check_rendering(make, spec, options); });
+  run_check(report, "image_observations", [&] { return check_image_observations(make, spec, options); });
   return report;
 }
 

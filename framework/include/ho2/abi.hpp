@@ -17,7 +17,8 @@ namespace ho2 {
 // 6: the tape's extension types public (TapeNode, BackwardFn); option machinery,
 //    task logic and conformance suites in libraries of their own
 // 7: Simulator::cameras and Simulator::render
-inline constexpr std::uint32_t kAbiVersion = 7;
+// 8: EnvSpec::images and Simulator::observe_images (camera observations)
+inline constexpr std::uint32_t kAbiVersion = 8;
 inline constexpr std::uint32_t kManifestMagic = 0x484F3250u;  // "HO2P"
 
 enum class PluginKind : std::uint32_t { Simulator = 0, PolicyHead = 1, InferenceEngine = 2, Optimizer = 3 };

@@ -9,6 +9,8 @@
 //   error (std::invalid_argument).
 // - Observations and rewards are always finite. A physics blow-up (NaN, instability,
 //   exploding velocities) ends the episode with `truncated = blew_up = true`.
+// - Camera images (spec().images) come from `observe_images` after reset and step,
+//   as bytes, never converted to float on the way to the replay.
 // - `terminated` (task failure or success) and `truncated` (time limit, blow-up) are
 //   kept apart; after either, the next call must be `reset`.
 #include <cstdint>
@@ -43,6 +45,15 @@ class Simulator {
   // task (spec().num_tasks() floats), whichever task is active.
   virtual StepResult step(std::span<const float> action, std::span<float> observation,
                           std::span<float> rewards) = 0;
+
+  // Writes the camera images of the observation that the last reset() or step()
+  // wrote: spec().image_bytes bytes, the groups of spec().images in order, uint8.
+  // Called after every reset() and step() when spec().images is not empty;
+  // throws std::invalid_argument for a buffer of another size.
+  virtual void observe_images(std::span<std::uint8_t> pixels) {
+    if (!pixels.empty() || !spec().images.empty())
+      throw std::logic_error("this simulator declares camera images but does not implement observe_images");
+  }
 
   // Views a person can watch a policy from (`ho2 video`): the camera names render()
   // accepts, first the default one. Empty (the default) for a simulator that cannot

@@ -24,6 +24,9 @@ OptionNetworkConfig network_config(const Settings& s, bool controller, bool term
   OptionNetworkConfig c;
   c.torso = int_list(s, kTorso.name);
   c.head = int_list(s, kHead.name);
+  if (s.has(kConvChannels.name)) c.conv.channels = int_list(s, kConvChannels.name);
+  if (s.has(kConvKernels.name)) c.conv.kernels = int_list(s, kConvKernels.name);
+  if (s.has(kConvStrides.name)) c.conv.strides = int_list(s, kConvStrides.name);
   c.activation = parse_activation(s.get_string(kActivation.name));
   c.layer_norm_first = s.get_bool(kLayerNormFirst.name);
   c.num_options = s.has(kNumOptions.name) ? static_cast<int>(s.get_int(kNumOptions.name)) : 1;

@@ -13,12 +13,14 @@ namespace {
 // what the policy outputs at first, not random torso features.
 constexpr double kOutputWeightScale = 1e-2;
 
-// Observation columns of the named groups (in observation order); empty = all.
+// Float observation columns of the named groups (in observation order); empty =
+// all. Names may also be image groups (stacked_images reads those).
 std::vector<int> group_columns(const EnvSpec& env, const std::vector<std::string>& names, const char* part) {
   for (const std::string& name : names)
-    if (env.group(name) == nullptr) {
+    if (env.group(name) == nullptr && env.image(name) == nullptr) {
       std::string known;
       for (const auto& g : env.groups) known += (known.empty() ? "" : ", ") + g.name;
+      for (const auto& g : env.images) known += (known.empty() ? "" : ", ") + g.name;
       throw std::invalid_argument(std::string("policy: ") + part + " group '" + name +
                                   "' is not an observation group (groups: " + known + ")");
     }
@@ -30,6 +32,14 @@ std::vector<int> group_columns(const EnvSpec& env, const std::vector<std::string
   if (env.groups.empty() && names.empty())
     for (int c = 0; c < env.observation_size; ++c) cols.push_back(c);
   return cols;
+}
+
+StackedImages part_images(const EnvSpec& env, const std::vector<std::string>& names, const char* part) {
+  try {
+    return stacked_images(env, names);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("policy: ") + part + " " + e.what());
+  }
 }
 
 template <class T>
@@ -45,7 +55,7 @@ OptionNetwork<T>::OptionNetwork(BasicParameterSet<T>& params, const OptionNetwor
     : params_(params), config_(config), env_(env), k_(config.num_options), a_(env.action_size) {
   if (k_ < 1) throw std::invalid_argument("policy: num_options must be >= 1");
   if (a_ < 1) throw std::invalid_argument("policy: the environment has no actions");
-  if (env.observation_size < 1) throw std::invalid_argument("policy: the environment has no observations");
+  if (env.input_size() < 1) throw std::invalid_argument("policy: the environment has no observations");
   for (int w : config.torso)
     if (w < 1) throw std::invalid_argument("policy: torso widths must be >= 1");
   for (int w : config.head)
@@ -57,7 +67,8 @@ OptionNetwork<T>::OptionNetwork(BasicParameterSet<T>& params, const OptionNetwor
     throw std::invalid_argument("policy: action bounds do not match the action size");
   heads_ = config.multi_task_heads ? std::max(1, env.num_tasks()) : 1;
 
-  options_torso_ = add_torso(group_columns(env, config.option_groups, "option"), rng);
+  options_torso_ = add_torso(group_columns(env, config.option_groups, "option"),
+                             part_images(env, config.option_groups, "option"), rng);
   const int in = torso_width_[options_torso_];
   // Mean biases: option o starts at the centre of the o-th of K equal slices of
   // [low, high] per action dimension (HO2 paper, B.1); without spreading, at the centre.
@@ -106,13 +117,19 @@ OptionNetwork<T>::OptionNetwork(BasicParameterSet<T>& params, const OptionNetwor
 }
 
 template <class T>
-int OptionNetwork<T>::add_torso(const std::vector<int>& columns, Rng& rng) {
-  if (columns.empty()) throw std::invalid_argument("policy: a part sees no observation columns");
+int OptionNetwork<T>::add_torso(const std::vector<int>& columns, const StackedImages& images, Rng& rng) {
+  if (columns.empty() && images.empty()) throw std::invalid_argument("policy: a part sees no observation columns");
   for (std::size_t i = 0; i < torso_columns_.size(); ++i)
-    if (torso_columns_[i] == columns) return static_cast<int>(i);
+    if (torso_columns_[i] == columns && torso_images_[i].columns == images.columns) return static_cast<int>(i);
   const int index = static_cast<int>(torsos_.size());
-  const int in = static_cast<int>(columns.size());
+  // Without information asymmetry the single torso is "torso"; further ones are numbered.
+  const std::string name = index == 0 ? "torso" : "torso" + std::to_string(index);
   torso_columns_.push_back(columns);
+  torso_images_.push_back(images);
+  convs_.emplace_back();
+  if (!images.empty())
+    convs_.back().emplace(params_, name + ".conv", images.height, images.width, images.channels, config_.conv, rng);
+  const int in = static_cast<int>(columns.size()) + (convs_.back() ? convs_.back()->out() : 0);
   if (config_.torso.empty()) {
     torsos_.emplace_back();
     torso_width_.push_back(in);
@@ -121,8 +138,6 @@ int OptionNetwork<T>::add_torso(const std::vector<int>& columns, Rng& rng) {
     opt.activation = config_.activation;
     opt.layer_norm_tanh_first = config_.layer_norm_first;
     opt.activate_final = true;
-    // Without information asymmetry the single torso is "torso"; further ones are numbered.
-    const std::string name = index == 0 ? "torso" : "torso" + std::to_string(index);
     torsos_.emplace_back(std::in_place, params_, name, in, config_.torso, rng, opt);
     torso_width_.push_back(config_.torso.back());
   }
@@ -130,9 +145,23 @@ int OptionNetwork<T>::add_torso(const std::vector<int>& columns, Rng& rng) {
 }
 
 template <class T>
+BasicVar<T> OptionNetwork<T>::torso_input(BasicTape<T>& tape, const MatrixT<T>& observation, std::size_t i) const {
+  // Spans, not the vectors: an IndexedView holds its indices by value, and copying
+  // a vector would allocate on every forward (actors run one row per step).
+  const auto columns = [&](const std::vector<int>& cols) {
+    if (static_cast<Eigen::Index>(cols.size()) == observation.cols()) return tape.constant(observation);
+    return tape.constant_expr(observation(Eigen::all, std::span<const int>(cols)));
+  };
+  const std::vector<int>& values = torso_columns_[i];
+  if (!convs_[i]) return columns(values);
+  const BasicVar<T> image_features = (*convs_[i])(columns(torso_images_[i].columns));
+  return values.empty() ? image_features : concat_cols({columns(values), image_features});
+}
+
+template <class T>
 void OptionNetwork<T>::build_logit_part(LogitPart& part, const std::string& name,
                                         const std::vector<std::string>& groups, Rng& rng) {
-  part.torso = add_torso(group_columns(env_, groups, name.c_str()), rng);
+  part.torso = add_torso(group_columns(env_, groups, name.c_str()), part_images(env_, groups, name.c_str()), rng);
   const int in = torso_width_[part.torso];
   if (heads_ == 1) {
     std::vector<int> sizes = config_.head;
@@ -167,9 +196,9 @@ template <class T>
 OptionNetworkOutput<T> OptionNetwork<T>::forward(BasicTape<T>& tape, const MatrixT<T>& observation,
                                                  std::span<const int> task) {
   const Eigen::Index n = observation.rows();
-  if (observation.cols() != env_.observation_size)
+  if (observation.cols() != env_.input_size())
     throw std::invalid_argument("policy: observation has " + std::to_string(observation.cols()) +
-                                " columns, the environment " + std::to_string(env_.observation_size));
+                                " columns, the environment " + std::to_string(env_.input_size()));
   if (!task.empty() && static_cast<Eigen::Index>(task.size()) != n)
     throw std::invalid_argument("policy: " + std::to_string(task.size()) + " task indices for " + std::to_string(n) +
                                 " rows");
@@ -181,12 +210,7 @@ OptionNetworkOutput<T> OptionNetwork<T>::forward(BasicTape<T>& tape, const Matri
     task = zero_task_;
   }
   for (std::size_t i = 0; i < torsos_.size(); ++i) {
-    const std::vector<int>& cols = torso_columns_[i];
-    const bool all = static_cast<Eigen::Index>(cols.size()) == observation.cols();
-    // A span, not the vector: an IndexedView holds its indices by value, and copying
-    // the vector would allocate on every forward (actors run one row per step).
-    const BasicVar<T> in =
-        all ? tape.constant(observation) : tape.constant_expr(observation(Eigen::all, std::span<const int>(cols)));
+    const BasicVar<T> in = torso_input(tape, observation, i);
     features_[i] = torsos_[i] ? (*torsos_[i])(in) : in;
   }
   OptionNetworkOutput<T> out;

@@ -4,16 +4,14 @@
 #include <stdexcept>
 
 namespace ho2 {
-namespace {
-
 // Uniform +-1/sqrt(fan_in): keeps pre-activations O(1) for any width.
 template <class T>
 void init_uniform(MatrixT<T>& m, int fan_in, Rng& rng) {
   const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
   for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<T>((2.0 * rng.uniform() - 1.0) * bound);
 }
-
-}  // namespace
+template void init_uniform(MatrixT<float>&, int, Rng&);
+template void init_uniform(MatrixT<double>&, int, Rng&);
 
 template <class T>
 BasicVar<T> activate(BasicVar<T> x, Activation a) {

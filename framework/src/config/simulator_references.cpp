@@ -20,6 +20,7 @@ std::string joined(const std::vector<std::string>& names) {
 std::vector<std::string> group_names(const EnvSpec& env) {
   std::vector<std::string> names;
   for (const ObservationGroup& g : env.groups) names.push_back(g.name);
+  for (const ImageGroup& g : env.images) names.push_back(g.name);
   return names;
 }
 

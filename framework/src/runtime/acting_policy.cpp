@@ -1,6 +1,8 @@
 #include "ho2/runtime/acting_policy.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/runtime/experiment.hpp"
@@ -9,7 +11,7 @@ namespace ho2 {
 
 ActingPolicy::ActingPolicy(const Experiment& experiment)
     : policy_(experiment.make_policy()), inference_(experiment.make_inference()),
-      observation_(1, experiment.env().observation_size) {
+      observation_(1, experiment.env().input_size()) {
   tape_.set_requires_grad(false);  // acting never differentiates
 }
 
@@ -18,10 +20,15 @@ void ActingPolicy::copy_parameters(const ParameterSet& source, const Observation
   scaling_ = scaling;
 }
 
-ActingPolicy::Choice ActingPolicy::act(std::span<const float> observation, int task, OptionState& state, Rng& rng,
+ActingPolicy::Choice ActingPolicy::act(ObservationView observation, int task, OptionState& state, Rng& rng,
                                        bool use_mean, std::span<float> action) {
-  std::copy(observation.begin(), observation.end(), observation_.data());
-  scaling_.apply(std::span<float>(observation_.data(), observation.size()));
+  if (observation.values.size() + observation.pixels.size() != static_cast<std::size_t>(observation_.cols()))
+    throw std::invalid_argument("ActingPolicy::act: an observation of " + std::to_string(observation.values.size()) +
+                                " values and " + std::to_string(observation.pixels.size()) + " pixels for an input of " +
+                                std::to_string(observation_.cols()));
+  std::copy(observation.values.begin(), observation.values.end(), observation_.data());
+  scaling_.apply(std::span<float>(observation_.data(), observation.values.size()));
+  pixels_to_input(observation.pixels, observation_.data() + observation.values.size());
   tape_.clear();
   const int tasks[1] = {task};
   const PolicyOutput out = policy_->forward(tape_, observation_, tasks);

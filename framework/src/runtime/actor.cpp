@@ -13,9 +13,11 @@ Actor::Actor(const Experiment& experiment, int index, EpisodeSink& sink)
       policy_(experiment), rng_(Rng(experiment.seed()).split(1000 + index)) {
   const EnvSpec& env = experiment.env();
   episode_.observation_size = env.observation_size;
+  episode_.image_bytes = env.image_bytes;
   episode_.action_size = env.action_size;
   episode_.num_tasks = env.num_tasks();
   observation_.resize(static_cast<std::size_t>(env.observation_size));
+  pixels_.resize(static_cast<std::size_t>(env.image_bytes));
   action_.resize(static_cast<std::size_t>(env.action_size));
   rewards_.resize(static_cast<std::size_t>(env.num_tasks()));
 }
@@ -29,8 +31,9 @@ void Actor::begin_episode() {
   episode_.clear(task);
   try {
     sim_->reset(seed, task, observation_);
+    if (!pixels_.empty()) sim_->observe_images(pixels_);
   } catch (const std::exception& e) {
-    throw plugin_threw("", "simulator", simulator_plugin_, "reset", e);
+    throw plugin_threw("", "simulator", simulator_plugin_, pixels_.empty() ? "reset" : "reset or observe_images", e);
   }
   option_state_ = OptionState{};
   previous_option_ = -1;
@@ -41,19 +44,20 @@ void Actor::begin_episode() {
     end_episode_as_blowup();
     return;
   }
-  episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
+  record_observation();
 }
 
 void Actor::step() {
   if (!in_episode_) begin_episode();
   if (!in_episode_) return;  // the first observation was not finite
-  const ActingPolicy::Choice choice = policy_.act(observation_, episode_.task, option_state_, rng_, false, action_);
+  const ActingPolicy::Choice choice = policy_.act({observation_, pixels_}, episode_.task, option_state_, rng_, false, action_);
   const int option = choice.option;
   StepResult r;
   try {
     r = sim_->step(action_, observation_, rewards_);
+    if (!pixels_.empty()) sim_->observe_images(pixels_);
   } catch (const std::exception& e) {
-    throw plugin_threw("", "simulator", simulator_plugin_, "step", e);
+    throw plugin_threw("", "simulator", simulator_plugin_, pixels_.empty() ? "step" : "step or observe_images", e);
   }
   ++stats_.steps;
   if (!all_finite(observation_) || !all_finite(rewards_)) {
@@ -64,7 +68,7 @@ void Actor::step() {
   episode_.rewards.insert(episode_.rewards.end(), rewards_.begin(), rewards_.end());
   episode_.options.push_back(option);
   episode_.log_probs.push_back(choice.log_prob);
-  episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
+  record_observation();
   if (previous_option_ >= 0 && option != previous_option_) ++stats_.option_changes;
   previous_option_ = option;
   episode_return_ += rewards_[static_cast<std::size_t>(episode_.task)];
@@ -74,6 +78,11 @@ void Actor::step() {
     if (r.blew_up) ++stats_.blowups;
     end_episode();
   }
+}
+
+void Actor::record_observation() {
+  episode_.observations.insert(episode_.observations.end(), observation_.begin(), observation_.end());
+  episode_.images.insert(episode_.images.end(), pixels_.begin(), pixels_.end());
 }
 
 void Actor::end_episode() {

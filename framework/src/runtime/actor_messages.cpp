@@ -74,10 +74,11 @@ Frame unframe(std::string_view bytes, const std::string& sender) {
 
 std::string encode_episode(const Episode& e) {
   ByteWriter w;
-  for (int v : {e.observation_size, e.action_size, e.num_tasks, e.task}) w.pod(static_cast<std::int32_t>(v));
+  for (int v : {e.observation_size, e.image_bytes, e.action_size, e.num_tasks, e.task}) w.pod(static_cast<std::int32_t>(v));
   w.pod(static_cast<std::uint8_t>(e.terminated ? 1 : 0));
   w.pod(static_cast<std::uint64_t>(e.length()));
   write_array(w, e.observations);
+  write_array(w, e.images);
   write_array(w, e.actions);
   write_array(w, e.rewards);
   std::vector<std::int32_t> options(e.options.begin(), e.options.end());
@@ -90,24 +91,28 @@ Episode decode_episode(std::string_view payload, const EnvSpec& env, const std::
   Reader r(payload, "episode from " + sender, "message");
   Episode e;
   e.observation_size = r.pod<std::int32_t>();
+  e.image_bytes = r.pod<std::int32_t>();
   e.action_size = r.pod<std::int32_t>();
   e.num_tasks = r.pod<std::int32_t>();
   e.task = r.pod<std::int32_t>();
-  if (e.observation_size != env.observation_size || e.action_size != env.action_size || e.num_tasks != env.num_tasks())
-    r.corrupt("an episode of " + std::to_string(e.observation_size) + " observations, " + std::to_string(e.action_size) +
-              " actions, " + std::to_string(e.num_tasks) + " tasks; this experiment has " +
-              std::to_string(env.observation_size) + ", " + std::to_string(env.action_size) + ", " +
+  if (e.observation_size != env.observation_size || e.image_bytes != env.image_bytes || e.action_size != env.action_size || e.num_tasks != env.num_tasks())
+    r.corrupt("an episode of " + std::to_string(e.observation_size) + " observations, " +
+              std::to_string(e.image_bytes) + " image bytes, " + std::to_string(e.action_size) + " actions, " +
+              std::to_string(e.num_tasks) + " tasks; this experiment has " + std::to_string(env.observation_size) +
+              ", " + std::to_string(env.image_bytes) + ", " + std::to_string(env.action_size) + ", " +
               std::to_string(env.num_tasks()));
   if (e.task < 0 || e.task >= e.num_tasks) r.corrupt("task " + std::to_string(e.task));
   const auto terminated = r.pod<std::uint8_t>();
   if (terminated > 1) r.corrupt("terminated flag " + std::to_string(terminated));
   e.terminated = terminated == 1;
-  // Bytes per step: an observation, an action, the rewards, an option and a log-prob.
+  // Bytes per step: an observation, its images, an action, the rewards, an option
+  // and a log-prob.
   const std::size_t step_bytes = sizeof(float) * static_cast<std::size_t>(e.observation_size + e.action_size + e.num_tasks + 1) +
-                                 sizeof(std::int32_t);
+                                 static_cast<std::size_t>(e.image_bytes) + sizeof(std::int32_t);
   const std::size_t steps = r.count(step_bytes, "steps");
   const auto n = [&](int per_step, std::size_t extra) { return steps * static_cast<std::size_t>(per_step) + extra; };
   read_array(r, e.observations, n(e.observation_size, static_cast<std::size_t>(e.observation_size)));
+  read_array(r, e.images, n(e.image_bytes, static_cast<std::size_t>(e.image_bytes)));
   read_array(r, e.actions, n(e.action_size, 0));
   read_array(r, e.rewards, n(e.num_tasks, 0));
   std::vector<std::int32_t> options;

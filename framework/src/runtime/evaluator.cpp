@@ -1,5 +1,6 @@
 #include "ho2/runtime/evaluator.hpp"
 
+#include <cstdint>
 #include <numeric>
 #include <string>
 
@@ -29,6 +30,7 @@ EvalResult Evaluator::run(std::int64_t env_steps, const EvalObserver& observer) 
   const EnvSpec& env = experiment_.env();
   std::vector<float> obs(static_cast<std::size_t>(env.observation_size)), action(static_cast<std::size_t>(env.action_size)),
       rewards(static_cast<std::size_t>(env.num_tasks()));
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(env.image_bytes));
   const std::string& simulator = experiment_.config().simulator.plugin;
   EvalResult result;
   result.env_steps = env_steps;
@@ -45,6 +47,7 @@ EvalResult Evaluator::run(std::int64_t env_steps, const EvalObserver& observer) 
       };
       try {
         sim_->reset(rng.next(), task, obs);
+        if (!pixels.empty()) sim_->observe_images(pixels);
       } catch (const std::exception& error) {
         throw plugin_threw(where(0), "simulator", simulator, "reset", error);
       }
@@ -54,11 +57,12 @@ EvalResult Evaluator::run(std::int64_t env_steps, const EvalObserver& observer) 
       // A non-finite observation or reward (a blow-up the simulator did not report)
       // ends the episode; its return is that of the steps before.
       for (int t = 0; t < env.max_episode_steps && all_finite(obs); ++t) {
-        const int option = policy_.act(obs, task, state, rng, use_mean_, action).option;
+        const int option = policy_.act({obs, pixels}, task, state, rng, use_mean_, action).option;
         if (observer) observer({task, e, t, option, obs, action, ret, sim_.get()});
         StepResult r;
         try {
           r = sim_->step(action, obs, rewards);
+          if (!pixels.empty()) sim_->observe_images(pixels);
         } catch (const std::exception& error) {
           throw plugin_threw(where(t), "simulator", simulator, "step", error);
         }

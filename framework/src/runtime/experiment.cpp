@@ -12,7 +12,8 @@ namespace {
 // [runner] tasks: the simulator seen through a subset of its tasks, named in
 // runner.tasks (which check_simulator_references has checked). Task i of the subset
 // is the simulator's task map_[i]; rewards are those of the subset, in its order.
-// Observations (including a task one-hot group) are the simulator's own.
+// Observations (including a task one-hot group), images and cameras are the
+// simulator's own.
 class TaskSubset final : public Simulator {
  public:
   TaskSubset(PluginPtr<Simulator> inner, const std::vector<std::string>& names)
@@ -34,6 +35,11 @@ class TaskSubset final : public Simulator {
     const StepResult r = inner_->step(action, observation, full_rewards_);
     for (std::size_t i = 0; i < map_.size(); ++i) rewards[i] = full_rewards_[static_cast<std::size_t>(map_[i])];
     return r;
+  }
+  void observe_images(std::span<std::uint8_t> pixels) override { inner_->observe_images(pixels); }
+  std::vector<std::string> cameras() const override { return inner_->cameras(); }
+  void render(const std::string& camera, int width, int height, std::span<std::uint8_t> rgb) override {
+    inner_->render(camera, width, height, rgb);
   }
 
  private:

@@ -16,8 +16,8 @@ void ObservationScaling::apply(std::span<float> observation) const {
 
 void ObservationScaling::apply_rows(Matrix& observations) const {
   if (identity()) return;
-  for (Eigen::Index r = 0; r < observations.rows(); ++r)
-    apply(std::span<float>(observations.row(r).data(), static_cast<std::size_t>(observations.cols())));
+  // Only the float observation columns: image columns (after them) are not scaled.
+  for (Eigen::Index r = 0; r < observations.rows(); ++r) apply(std::span<float>(observations.row(r).data(), mean.size()));
 }
 
 ObservationMoments::ObservationMoments(int size)

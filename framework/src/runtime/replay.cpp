@@ -13,6 +13,7 @@ namespace ho2 {
 
 void Episode::clear(int first_task) {
   observations.clear();
+  images.clear();
   actions.clear();
   rewards.clear();
   options.clear();
@@ -35,10 +36,11 @@ constexpr std::int64_t kMaxHead = std::int64_t(1) << 53;
 }  // namespace
 
 ReplayBuffer::ReplayBuffer(const EnvSpec& env, std::int64_t capacity_slots)
-    : obs_size_(env.observation_size), act_size_(env.action_size), num_tasks_(env.num_tasks()),
-      capacity_(capacity_slots) {
+    : obs_size_(env.observation_size), image_bytes_(env.image_bytes), act_size_(env.action_size), num_tasks_(env.num_tasks()),
+      capacity_(capacity_slots), bytes_per_slot_(bytes_per_slot(env)) {
   if (capacity_ < 2) throw std::invalid_argument("replay capacity must be at least 2 slots");
   obs_.resize(static_cast<std::size_t>(capacity_ * obs_size_));
+  pixels_.resize(static_cast<std::size_t>(capacity_ * image_bytes_));
   act_.resize(static_cast<std::size_t>(capacity_ * act_size_));
   rew_.resize(static_cast<std::size_t>(capacity_ * num_tasks_));
   option_.resize(static_cast<std::size_t>(capacity_));
@@ -48,16 +50,19 @@ ReplayBuffer::ReplayBuffer(const EnvSpec& env, std::int64_t capacity_slots)
   task_.resize(static_cast<std::size_t>(capacity_));
 }
 
-std::int64_t ReplayBuffer::bytes_per_slot() const {
-  return static_cast<std::int64_t>(sizeof(float)) * (obs_size_ + act_size_ + num_tasks_ + 1) + sizeof(std::int16_t) +
-         sizeof(std::uint8_t) + sizeof(std::int64_t) + sizeof(std::int32_t);
+std::int64_t ReplayBuffer::bytes_per_slot(const EnvSpec& env) {
+  return static_cast<std::int64_t>(sizeof(float)) * (env.observation_size + env.action_size + env.num_tasks() + 1) +
+         env.image_bytes + sizeof(std::int16_t) + sizeof(std::uint8_t) + sizeof(std::int64_t) + sizeof(std::int32_t);
 }
+
+
 
 void ReplayBuffer::append(const Episode& e) {
   const int length = e.length();
   if (length == 0) return;
   if (length + 1 > capacity_) throw std::invalid_argument("episode longer than the replay capacity");
-  if (e.observation_size != obs_size_ || e.action_size != act_size_ || e.num_tasks != num_tasks_)
+  if (e.observation_size != obs_size_ || e.image_bytes != image_bytes_ || e.action_size != act_size_ ||
+      e.num_tasks != num_tasks_ || e.images.size() != static_cast<std::size_t>(length + 1) * image_bytes_)
     throw std::invalid_argument("episode shape does not match the replay");
   std::lock_guard lock(mutex_);
   const std::int64_t end = head_ + length;  // the closing slot
@@ -65,6 +70,8 @@ void ReplayBuffer::append(const Episode& e) {
     const std::size_t s = static_cast<std::size_t>(wrap(head_ + t));
     if (flags_[s] & kAction) --action_slots_;
     std::memcpy(&obs_[s * obs_size_], &e.observations[static_cast<std::size_t>(t) * obs_size_], sizeof(float) * obs_size_);
+    if (image_bytes_ > 0)
+      std::memcpy(pixels_.data() + s * image_bytes_, &e.images[static_cast<std::size_t>(t) * image_bytes_], image_bytes_);
     std::uint8_t f = kValid;
     if (t < length) {
       f |= kAction;
@@ -96,7 +103,7 @@ void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) 
   b.steps = steps;
   b.batch = batch_size;
   const int rows = steps * batch_size;
-  b.observations.resize((steps + 1) * batch_size, obs_size_);
+  b.observations.resize((steps + 1) * batch_size, obs_size_ + image_bytes_);
   b.actions.resize(rows, act_size_);
   b.rewards.resize(rows, num_tasks_);
   b.options.assign(static_cast<std::size_t>(rows), 0);
@@ -115,7 +122,9 @@ void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) 
     for (int t = 0; t <= steps; ++t) {
       // Past the closing slot the last observation repeats (padding).
       const std::size_t s = static_cast<std::size_t>(wrap(std::min(first + t, end)));
-      std::memcpy(b.observations.row(t * batch_size + j).data(), &obs_[s * obs_size_], sizeof(float) * obs_size_);
+      float* row = b.observations.row(t * batch_size + j).data();
+      std::memcpy(row, &obs_[s * obs_size_], sizeof(float) * obs_size_);
+      pixels_to_input(std::span(pixels_.data() + s * image_bytes_, static_cast<std::size_t>(image_bytes_)), row + obs_size_);
       if (t == steps) break;
       const int r = t * batch_size + j;
       if (first + t < end) {
@@ -134,7 +143,7 @@ void ReplayBuffer::sample(int steps, int batch_size, Rng& rng, SegmentBatch& b) 
 }
 
 namespace {
-constexpr char kReplayMagic[8] = {'H', 'O', '2', 'R', 'P', 'L', 'Y', '1'};
+constexpr char kReplayMagic[8] = {'H', 'O', '2', 'R', 'P', 'L', 'Y', '2'};
 
 template <class V>
 void write_vector(std::ostream& out, const V& v) {
@@ -160,10 +169,11 @@ T read_pod(std::istream& in) {
 void ReplayBuffer::save(std::ostream& out) const {
   std::lock_guard lock(mutex_);
   out.write(kReplayMagic, sizeof kReplayMagic);
-  for (std::int64_t v : {std::int64_t{obs_size_}, std::int64_t{act_size_}, std::int64_t{num_tasks_}, capacity_, head_,
+  for (std::int64_t v : {std::int64_t{obs_size_}, std::int64_t{image_bytes_}, std::int64_t{act_size_}, std::int64_t{num_tasks_}, capacity_, head_,
                          action_slots_})
     write_pod(out, v);
   write_vector(out, obs_);
+  write_vector(out, pixels_);
   write_vector(out, act_);
   write_vector(out, rew_);
   write_vector(out, option_);
@@ -178,19 +188,21 @@ void ReplayBuffer::load(std::istream& in, int num_options) {
   char magic[sizeof kReplayMagic];
   if (!in.read(magic, sizeof magic) || std::memcmp(magic, kReplayMagic, sizeof magic) != 0)
     throw SerializationError("not a replay archive");
-  const auto o = read_pod<std::int64_t>(in), a = read_pod<std::int64_t>(in), n = read_pod<std::int64_t>(in),
-             c = read_pod<std::int64_t>(in);
-  if (o != obs_size_ || a != act_size_ || n != num_tasks_ || c != capacity_)
+  const auto o = read_pod<std::int64_t>(in), p = read_pod<std::int64_t>(in), a = read_pod<std::int64_t>(in),
+             n = read_pod<std::int64_t>(in), c = read_pod<std::int64_t>(in);
+  if (o != obs_size_ || p != image_bytes_ || a != act_size_ || n != num_tasks_ || c != capacity_)
     throw SerializationError("replay archive has another shape or capacity than this experiment");
   const auto head = read_pod<std::int64_t>(in), slots = read_pod<std::int64_t>(in);
   // Read into fresh arrays so that a truncated archive leaves this buffer untouched.
   auto obs = obs_, act = act_, rew = rew_;
+  auto pixels = pixels_;
   auto option = option_;
   auto log_prob = log_prob_;
   auto flags = flags_;
   auto episode_end = episode_end_;
   auto task = task_;
   read_vector(in, obs);
+  read_vector(in, pixels);
   read_vector(in, act);
   read_vector(in, rew);
   read_vector(in, option);
@@ -201,6 +213,7 @@ void ReplayBuffer::load(std::istream& in, int num_options) {
   check_loaded(head, slots, flags, episode_end, task, option, num_options);
   std::lock_guard lock(mutex_);
   obs_.swap(obs);
+  pixels_.swap(pixels);
   act_.swap(act);
   rew_.swap(rew);
   option_.swap(option);

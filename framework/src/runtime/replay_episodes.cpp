@@ -15,12 +15,14 @@ std::vector<Episode> ReplayBuffer::stored_episodes() const {
     const std::int64_t end = episode_end_[static_cast<std::size_t>(wrap(first))];
     Episode& e = episodes.emplace_back();
     e.observation_size = obs_size_;
+    e.image_bytes = image_bytes_;
     e.action_size = act_size_;
     e.num_tasks = num_tasks_;
     e.clear(task_[static_cast<std::size_t>(wrap(first))]);
     for (std::int64_t m = first; m <= end; ++m) {
       const std::size_t s = static_cast<std::size_t>(wrap(m));
       e.observations.insert(e.observations.end(), &obs_[s * obs_size_], &obs_[s * obs_size_] + obs_size_);
+      e.images.insert(e.images.end(), pixels_.data() + s * image_bytes_, pixels_.data() + (s + 1) * image_bytes_);
       if (m == end) break;
       e.actions.insert(e.actions.end(), &act_[s * act_size_], &act_[s * act_size_] + act_size_);
       e.rewards.insert(e.rewards.end(), &rew_[s * num_tasks_], &rew_[s * num_tasks_] + num_tasks_);

@@ -19,6 +19,7 @@
 #include "learner.hpp"
 #include "policy_store.hpp"
 #include "remote_actors.hpp"
+#include "replay_capacity.hpp"
 #include "run_log.hpp"
 #include "ho2/errors.hpp"
 #include "ho2/plugin_loader.hpp"
@@ -73,7 +74,7 @@ class Run final : private LearnerEndpoint, private ActorHost {
   Run(const ExperimentConfig& config, const std::filesystem::path& dir, const std::optional<CheckpointState>& resume,
       RemoteActors* remote)
       : experiment_(config), dir_(dir), runner_(experiment_.config().runner), env_(experiment_.env()),
-        replay_(env_, runner_.get_int("replay_capacity")), normalization_(runner_, env_.observation_size),
+        replay_(env_, replay_capacity_that_fits(experiment_.config(), env_)), normalization_(runner_, env_.observation_size),
         intake_(replay_, normalization_.statistics()), remote_(remote),
         evaluate_remotely_(remote && runner_.get_string("evaluate_on") == "actor_rank"),
         published_(experiment_.make_policy()),

@@ -217,7 +217,7 @@ TEST_CASE("critic: Q from the state share equals Q on the whole input") {
   ho2::Rng rng(31);
   ho2::ParameterSetD params;
   const ho2::mpo::CriticShape shape{.observation_size = 4, .action_size = 2, .num_options = 3, .num_tasks = 2,
-                                    .torso = {8, 6}, .head = head};
+                                    .torso = {8, 6}, .head = head, .images = {}, .conv = {}};
   const ho2::mpo::BasicOptionCritic<double> critic(params, shape, rng);
   const int states = 3, samples = 4;  // sample-major: row j * states + s belongs to state s
   ho2::MatrixD obs(states, 4), action(states * samples, 2), tiled(states * samples, 4);
@@ -242,4 +242,65 @@ TEST_CASE("critic: Q from the state share equals Q on the whole input") {
   CHECK_THROWS_AS(critic.from_state_share(ho2::slice_rows(share, 0, 2), tape.constant(action), option, task),
                   std::invalid_argument);
  }
+}
+
+// Camera images reach the critic through its conv torso (HO2 paper, B.2): the state
+// share (conv features computed once per state) gives the Q of the whole critic, Q
+// depends on the pixels, and the conv parameters' gradients match finite differences.
+TEST_CASE("critic with camera images: state share, pixel dependence and conv gradients") {
+  ho2::EnvSpec env;
+  env.groups = {{"proprio", 0, 2}};
+  env.observation_size = 2;
+  env.add_image("top", 5, 5, 3);
+  ho2::Rng rng(7);
+  ho2::ParameterSetD params;
+  const ho2::mpo::CriticShape shape{.observation_size = 2, .action_size = 1, .num_options = 1, .num_tasks = 1,
+                                    .torso = {6}, .head = {}, .images = ho2::stacked_images(env, {}),
+                                    .conv = {{3, 2}, {3, 2}, {1, 1}}};
+  const ho2::mpo::BasicOptionCritic<double> critic(params, shape, rng);
+  REQUIRE(params.find("critic.conv.1.weight") != nullptr);
+  const int states = 2, samples = 3;
+  ho2::MatrixD obs(states, env.input_size()), action(states * samples, 1), tiled(states * samples, env.input_size());
+  for (Eigen::Index i = 0; i < obs.size(); ++i) obs.data()[i] = rng.uniform();
+  for (Eigen::Index i = 0; i < action.size(); ++i) action.data()[i] = 2.0 * rng.uniform() - 1.0;
+  std::vector<int> option(states * samples, 0), task(states * samples, 0), state;
+  for (int j = 0; j < samples; ++j)
+    for (int s = 0; s < states; ++s) {
+      tiled.row(j * states + s) = obs.row(s);
+      state.push_back(s);
+    }
+  const auto q = [&](const ho2::MatrixD& input) {
+    ho2::TapeD tape;
+    tape.set_requires_grad(false);
+    return ho2::MatrixD(tape.value(critic(tape.constant(input), tape.constant(action), option, task)));
+  };
+  const ho2::MatrixD whole = q(tiled);
+  {
+    ho2::TapeD tape;
+    tape.set_requires_grad(false);
+    const ho2::VarD share = ho2::gather_rows(critic.state_share(tape.constant(obs)), state);
+    CHECK((tape.value(critic.from_state_share(share, tape.constant(action), option, task)) - whole)
+              .cwiseAbs()
+              .maxCoeff() < 1e-12);
+  }
+  ho2::MatrixD other_pixels = tiled;
+  other_pixels.rightCols(75).setConstant(0.9);
+  CHECK((q(other_pixels) - whole).cwiseAbs().maxCoeff() > 1e-6);
+
+  ho2::TapeD tape;
+  params.zero_grad();
+  tape.backward(ho2::sum(critic(tape.constant(tiled), tape.constant(action), option, task)));
+  for (const char* name : {"critic.conv.0.weight", "critic.conv.1.bias"}) {
+    ho2::ParameterD& p = *params.find(name);
+    for (Eigen::Index i = 0; i < p.value.size(); i += 2) {
+      const double keep = p.value.data()[i], eps = 1e-6;
+      p.value.data()[i] = keep + eps;
+      const double up = q(tiled).sum();
+      p.value.data()[i] = keep - eps;
+      const double down = q(tiled).sum();
+      p.value.data()[i] = keep;
+      const double numeric = (up - down) / (2 * eps), analytic = p.grad.data()[i];
+      CHECK(std::abs(numeric - analytic) <= 1e-7 + 1e-5 * std::max(std::abs(numeric), std::abs(analytic)));
+    }
+  }
 }

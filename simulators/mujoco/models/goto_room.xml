@@ -4,6 +4,10 @@
      boxes are 100 m long (the largest allowed room) and only their placement sets
      the room's size. Targets are visual only (no contact). -->
 <mujoco>
+  <!-- Top-down view for image observations (the small pixel task): at 5.5 m with
+       MuJoCo's default 45 degree field of view it sees a square of about 4.5 m,
+       a room of room_half_size 2 with its walls. -->
+  <camera name="top" pos="0 0 5.5" xyaxes="1 0 0 0 1 0"/>
   <geom name="floor" type="plane" size="50 50 0.1" contype="1" conaffinity="1" rgba="0.8 0.8 0.75 1"/>
   <body name="wall_east" mocap="true" pos="4.1 0 0.25">
     <geom type="box" size="0.1 50 0.25" contype="1" conaffinity="1" rgba="0.5 0.5 0.55 1"/>

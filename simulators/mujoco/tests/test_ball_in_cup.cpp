@@ -11,6 +11,7 @@
 
 #include "ho2/settings.hpp"
 #include "../tasks/ball_in_cup_task.hpp"
+#include "mujoco_test_settings.hpp"
 
 using doctest::Approx;
 using ho2::mujoco::BallInCupTask;
@@ -18,10 +19,7 @@ using ho2::mujoco::BallInCupTask;
 namespace {
 
 ho2::Settings cup_settings() {
-  ho2::Settings s("simulator");
-  s.set("task", std::string("ball_in_cup"));
-  s.set("model_dir", std::string(""));
-  return s;
+  return mujoco_settings({"task=ball_in_cup"});
 }
 
 constexpr int kJointPos = 0, kJointVel = 7, kTcp = 14, kCommand = 21;

@@ -18,17 +18,16 @@
 #include "ho2/simulator.hpp"
 #include "mujoco_simulator.hpp"
 #include "task_table.hpp"
+#include "mujoco_test_settings.hpp"
 
 namespace {
 
 using ho2::Simulator;
 
 std::unique_ptr<Simulator> make_goto(const std::string& body, std::vector<std::string> extra = {}) {
-  const auto schema = ho2::make_schema(ho2::mujoco::plugin_settings().data(),
-                                       static_cast<std::uint32_t>(ho2::mujoco::plugin_settings().size()));
   extra.push_back("task=goto_targets");
   extra.push_back("body=" + body);
-  return std::make_unique<ho2::mujoco::MujocoSimulator>(ho2::resolve_settings(schema, "simulator", extra));
+  return std::make_unique<ho2::mujoco::MujocoSimulator>(mujoco_settings(extra));
 }
 
 struct Episode {

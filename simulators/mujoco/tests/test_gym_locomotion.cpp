@@ -15,16 +15,13 @@
 #include "ho2/simulator.hpp"
 #include "../mujoco_task.hpp"
 #include "../task_table.hpp"
+#include "mujoco_test_settings.hpp"
 
 namespace {
 
 ho2::Settings gym_settings(const std::string& task, bool contact_forces = false, double velocity_scale = 1.0) {
-  ho2::Settings s("simulator");
-  s.set("task", task);
-  s.set("model_dir", std::string(""));
-  s.set("contact_forces", contact_forces);
-  s.set("velocity_scale", velocity_scale);
-  return s;
+  return mujoco_settings({"task=" + task, std::string("contact_forces=") + (contact_forces ? "true" : "false"),
+                          "velocity_scale=" + std::to_string(velocity_scale)});
 }
 
 struct Rollout {

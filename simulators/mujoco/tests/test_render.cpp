@@ -18,6 +18,7 @@
 #include "../render/offscreen_renderer.hpp"
 #include "../task_table.hpp"
 #include "ho2/settings.hpp"
+#include "mujoco_test_settings.hpp"
 
 namespace {
 
@@ -29,12 +30,7 @@ using Image = std::vector<std::uint8_t>;
 constexpr RenderSettings kSmall{32, 24, 0, 512};
 
 std::unique_ptr<ho2::Simulator> hopper() {
-  ho2::Settings s("simulator");
-  s.set("task", std::string("hopper"));
-  s.set("model_dir", std::string(""));
-  s.set("contact_forces", false);
-  s.set("velocity_scale", 1.0);
-  return ho2::mujoco::make_task(s);
+  return ho2::mujoco::make_task(mujoco_settings({"task=hopper"}));
 }
 
 const MujocoTask& task_of(const ho2::Simulator& sim) { return dynamic_cast<const MujocoTask&>(sim); }

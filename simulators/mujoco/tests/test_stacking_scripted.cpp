@@ -16,6 +16,7 @@
 #include "ho2/settings.hpp"
 #include "ho2/simulator.hpp"
 #include "tasks/stacking.hpp"
+#include "mujoco_test_settings.hpp"
 
 namespace {
 
@@ -35,10 +36,7 @@ constexpr double kFingerOffset = 0.035;
 constexpr std::array<std::uint64_t, 10> kSeeds = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
 
 ho2::Settings stacking_settings() {
-  ho2::Settings s("simulator");
-  s.set("task", std::string("stacking"));
-  s.set("model_dir", std::string(""));
-  return s;
+  return mujoco_settings({"task=stacking"});
 }
 
 // A wrist angle that points the fingers at two opposite faces of the green cube: of

@@ -16,6 +16,7 @@
 #include "ho2/simulator.hpp"
 #include "tasks/stacking.hpp"
 #include "tasks/stacking_layout.hpp"
+#include "mujoco_test_settings.hpp"
 
 using doctest::Approx;
 
@@ -26,10 +27,7 @@ constexpr int kJointPos = 0, kHandTics = 12, kForce = 14, kGrasp = 20, kTcp = 21
 constexpr int kObjects = 99;
 
 ho2::Settings stacking_settings() {
-  ho2::Settings s("simulator");
-  s.set("task", std::string("stacking"));
-  s.set("model_dir", std::string(""));
-  return s;
+  return mujoco_settings({"task=stacking"});
 }
 
 struct Episode {

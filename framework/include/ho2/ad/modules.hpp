@@ -15,6 +15,9 @@ namespace ho2 {
 
 enum class Activation { Elu, Relu, Tanh, Identity };
 
+// Fills m uniformly in +-1/sqrt(fan_in) (every module's initial weights).
+template <class T> void init_uniform(MatrixT<T>& m, int fan_in, Rng& rng);
+
 // Applies an activation function.
 template <class T> BasicVar<T> activate(BasicVar<T> x, Activation a);
 

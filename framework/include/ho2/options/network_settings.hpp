@@ -12,6 +12,19 @@ inline constexpr SettingSpec kTorso = {"torso",      SettingType::IntList,
                                        "[256, 256]", 1.0,
                                        65536.0,      "hidden layer widths of the torso (HO2 paper, Table 3: 256-256)",
                                        nullptr};
+inline constexpr SettingSpec kConvChannels = {
+    "conv_channels", SettingType::IntList, "[128, 64, 64]", 1.0, 4096.0,
+    "output channels of each conv layer of a part that sees camera images (HO2 paper, B.2: 128, 64, 64)", nullptr};
+inline constexpr SettingSpec kConvKernels = {"conv_kernels",
+                                             SettingType::IntList,
+                                             "[4, 3, 3]",
+                                             1.0,
+                                             64.0,
+                                             "square kernel size of each conv layer (HO2 paper, B.2: 4, 3, 3)",
+                                             nullptr};
+inline constexpr SettingSpec kConvStrides = {
+    "conv_strides", SettingType::IntList, "[2, 2, 2]", 1.0, 64.0, "stride of each conv layer (HO2 paper, B.2: 2)",
+    nullptr};
 inline constexpr SettingSpec kHead = {"head",  SettingType::IntList,
                                       "[]",    1.0,
                                       65536.0, "hidden layer widths of each part after the torso (HO2 paper, Table 4: [100])",

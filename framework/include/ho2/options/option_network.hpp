@@ -3,7 +3,9 @@
 // mixture, HO2 options), built from one configuration.
 //
 //   observation groups --(information asymmetry: each part sees its own groups)-->
+//   [camera images of those groups stacked channel-wise -> conv torso (B.2)]
 //   torso (Linear + layer norm + tanh, then Linear + activation ...; HO2 paper, Table 3)
+//         on the float groups and the conv features side by side
 //     -> options:     K Gaussians pi_L(a | s, o), mean and state-dependent scale
 //     -> controller:  K logits of pi_C(o | s)        (one head per task if multi-task)
 //     -> termination: K logits of beta(s, o)         (one head per task if multi-task)
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "ho2/ad/conv_torso.hpp"
 #include "ho2/ad/modules.hpp"
 #include "ho2/ad/parameter_set.hpp"
 #include "ho2/env_spec.hpp"
@@ -29,6 +32,7 @@ namespace ho2 {
 struct OptionNetworkConfig {
   std::vector<int> torso = {256, 256};  // paper, Table 3: policy net 256-256
   std::vector<int> head = {};           // hidden layers of each part after the torso (Table 4: 100)
+  ConvTorsoSpec conv;                   // for parts that see camera images (B.2)
   Activation activation = Activation::Elu;
   bool layer_norm_first = true;  // layer norm + tanh on the first torso layer (Table 3)
   int num_options = 4;           // K (Table 3: 4 components)
@@ -61,7 +65,7 @@ class OptionNetwork {
   // std::invalid_argument on an unknown observation group or inconsistent sizes.
   OptionNetwork(BasicParameterSet<T>& params, const OptionNetworkConfig& config, const EnvSpec& env, Rng& rng);
 
-  // Forward pass of N observation rows (all groups). `task` gives each row's task
+  // Forward pass of N input rows (EnvSpec::input_size: float groups, then images). `task` gives each row's task
   // index for the per-task heads; empty means task 0 for every row.
   OptionNetworkOutput<T> forward(BasicTape<T>& tape, const MatrixT<T>& observation, std::span<const int> task);
 
@@ -84,7 +88,9 @@ class OptionNetwork {
     std::vector<BasicMultiHeadLinear<T>> per_task;
   };
 
-  int add_torso(const std::vector<int>& columns, Rng& rng);
+  int add_torso(const std::vector<int>& columns, const StackedImages& images, Rng& rng);
+  // Torso i's input: its float columns, then its conv torso's features.
+  BasicVar<T> torso_input(BasicTape<T>& tape, const MatrixT<T>& observation, std::size_t i) const;
   void build_logit_part(LogitPart& part, const std::string& name, const std::vector<std::string>& groups, Rng& rng);
   BasicVar<T> logits(const LogitPart& part, std::span<const int> task) const;
 
@@ -93,6 +99,8 @@ class OptionNetwork {
   const EnvSpec env_;
   int k_ = 1, a_ = 0, heads_ = 1;
   std::vector<std::vector<int>> torso_columns_;
+  std::vector<StackedImages> torso_images_;                  // the camera images each torso sees
+  std::vector<std::optional<BasicConvTorso<T>>> convs_;      // their conv torso (empty: no images)
   std::vector<std::optional<BasicMlp<T>>> torsos_;  // empty optional: no torso layers
   std::vector<int> torso_width_;
   int options_torso_ = 0;

@@ -66,6 +66,7 @@ class Actor {
 
  private:
   void begin_episode();
+  void record_observation();
   void end_episode();
   void end_episode_as_blowup();
 
@@ -82,6 +83,7 @@ class Actor {
   Episode episode_;
   OptionState option_state_;
   std::vector<float> observation_, action_, rewards_;
+  std::vector<std::uint8_t> pixels_;  // the camera images of observation_
   double episode_return_ = 0;
   bool episode_success_ = false;
   int previous_option_ = -1;

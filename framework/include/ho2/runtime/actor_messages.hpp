@@ -21,7 +21,7 @@
 
 namespace ho2 {
 
-inline constexpr std::uint16_t kMessageLayoutVersion = 2;
+inline constexpr std::uint16_t kMessageLayoutVersion = 3;  // 3: episodes carry camera images
 inline constexpr std::size_t kMessageHeaderBytes = 24;
 
 enum class MessageKind : std::uint16_t {

@@ -29,7 +29,8 @@ struct ObservationScaling {
   bool identity() const { return mean.empty(); }
   // One observation, in place (its size must be the statistics').
   void apply(std::span<float> observation) const;
-  // Every row of a matrix of observations, in place.
+  // Every row of a matrix of observations, in place: its first mean.size() columns
+  // (a network input row: the image columns after them are left as they are).
   void apply_rows(Matrix& observations) const;
 };
 

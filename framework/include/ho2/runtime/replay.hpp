@@ -6,7 +6,8 @@
 // slot per episode holds only its last observation s_L. A segment of T steps
 // starting at any action slot reads slots i .. i+T; steps past the episode's end
 // are padding (valid = 0, discount 0), so segments never cross episodes.
-// Storage is compact float (observations, actions, rewards), int16 options and one
+// Storage is compact float (observations, actions, rewards), uint8 camera images
+// (once per time step: s' of one step is s of the next), int16 options and one
 // byte of flags per slot. Thread-safe: actors append while the learner samples.
 #include <cstdint>
 #include <iosfwd>
@@ -24,7 +25,9 @@ struct Episode {
   int observation_size = 0;
   int action_size = 0;
   int num_tasks = 0;
+  int image_bytes = 0;
   std::vector<float> observations;  // (L + 1) x observation_size
+  std::vector<std::uint8_t> images;  // (L + 1) x image_bytes: each step's camera images
   std::vector<float> actions;       // L x action_size
   std::vector<float> rewards;       // L x num_tasks
   std::vector<int> options;         // L
@@ -45,7 +48,8 @@ class ReplayBuffer {
   void append(const Episode& episode);
 
   // Fills `batch` with `batch_size` segments of `steps` steps drawn uniformly over
-  // the stored steps. Requires at least one stored step.
+  // the stored steps; its observation rows are network inputs (EnvSpec::input_size:
+  // images as values / 255). Requires at least one stored step.
   void sample(int steps, int batch_size, Rng& rng, SegmentBatch& batch) const;
 
   std::int64_t transitions() const;  // action slots currently stored
@@ -54,7 +58,9 @@ class ReplayBuffer {
   // slots and is left out. For checks and exports; copies the data.
   std::vector<Episode> stored_episodes() const;
   std::int64_t capacity() const { return capacity_; }
-  std::int64_t bytes_per_slot() const;
+  // Memory one slot takes (a transition costs one slot: s' is the next slot's s).
+  std::int64_t bytes_per_slot() const { return bytes_per_slot_; }
+  static std::int64_t bytes_per_slot(const EnvSpec& env);
 
   // Whole-buffer persistence (checkpoints with the replay).
   void save(std::ostream& out) const;
@@ -76,9 +82,11 @@ class ReplayBuffer {
                     const std::vector<std::int64_t>& episode_end, const std::vector<std::int32_t>& task,
                     const std::vector<std::int16_t>& option, int num_options) const;
 
-  int obs_size_, act_size_, num_tasks_;
+  int obs_size_, image_bytes_, act_size_, num_tasks_;
   std::int64_t capacity_;
+  std::int64_t bytes_per_slot_;
   std::vector<float> obs_, act_, rew_;
+  std::vector<std::uint8_t> pixels_;
   std::vector<std::int16_t> option_;
   std::vector<float> log_prob_;
   std::vector<std::uint8_t> flags_;
