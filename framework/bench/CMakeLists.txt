@@ -1,5 +1,7 @@
 # Benchmark programs (not tests): built into build/bin, run by hand.
-add_executable(bench_autodiff bench_autodiff.cpp)
+# With oneDNN (libdnnl-dev, optional) it also measures oneDNN's convolution at the
+# conv torso's shapes (onednn_conv_* keys) beside the project's im2col + GEMM.
+add_executable(bench_autodiff bench_autodiff.cpp bench_conv_onednn.cpp)
 target_link_libraries(bench_autodiff PRIVATE ho2_framework)
 
 # Simulator throughput: each plugin module through the loader next to the raw
@@ -64,10 +66,12 @@ else()
 endif()
 find_package(dnnl CONFIG QUIET)
 if(dnnl_FOUND)
-  target_link_libraries(bench_gemm PRIVATE DNNL::dnnl)
-  target_compile_definitions(bench_gemm PRIVATE HO2_BENCH_HAS_ONEDNN=1)
+  foreach(bench bench_gemm bench_autodiff)
+    target_link_libraries(${bench} PRIVATE DNNL::dnnl)
+    target_compile_definitions(${bench} PRIVATE HO2_BENCH_HAS_ONEDNN=1)
+  endforeach()
 else()
-  message(STATUS "bench_gemm without oneDNN (apt-get install libdnnl-dev)")
+  message(STATUS "bench_gemm and bench_autodiff without oneDNN (apt-get install libdnnl-dev)")
 endif()
 
 # The distributed transport under mpirun (docs/distributed.md): segments and MB/s

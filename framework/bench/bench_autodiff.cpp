@@ -5,8 +5,10 @@
 // parameter so that the first layer's dX is computed as well and both sides do the
 // same products. Then the HO2 paper's pixel torso (appendix B.2: 64x64x3 images, 3
 // conv layers of [128, 64, 64] channels, kernels 4, 3, 3, stride 2, elu) at batch 256:
-// images per second forward and forward + backward (conv_* keys). Prints one
+// images per second forward and forward + backward (conv_* keys), and with oneDNN
+// its convolution at the same shapes (onednn_conv_* keys). Prints one
 // "key value" line per figure.
+#include "bench_conv_onednn.hpp"
 #include "ho2/ad/ad.hpp"
 
 #include <chrono>
@@ -132,6 +134,9 @@ int main() {
     ho2::set_num_threads(threads);
     std::printf("conv_images_per_s_forward_t%d %.1f\n", threads, kConvBatch / conv_torso_seconds(kConvBatch, false));
     std::printf("conv_images_per_s_train_t%d %.1f\n", threads, kConvBatch / conv_torso_seconds(kConvBatch, true));
+    for (const bool train : {false, true})
+      if (const auto rate = ho2::bench::onednn_conv_images_per_s(kConvBatch, train, threads))
+        std::printf("onednn_conv_images_per_s_%s_t%d %.1f\n", train ? "train" : "forward", threads, *rate);
     std::fflush(stdout);
   }
   return 0;

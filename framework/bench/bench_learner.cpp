@@ -13,8 +13,18 @@
 // the N samples of every state (the observation part of its first layer once per
 // state), critic forward + backward.
 //
+// Pixel shapes (HO2 only: the three algorithms share the conv torsos), T = 8:
+//   ho2_pixels_bic64_*: the seed's ball_in_cup from pixels (B.2): two 64x64 RGB
+//     cameras, 28 floats, 4 actions, conv torsos [128, 64, 64] (kernels 4, 3, 3,
+//     stride 2) in policy and critic, batch 256;
+//   ho2_pixels_goto32_*: the small pixel task (configs/goto_ball_pixels.toml): one
+//     32x32 camera, 28 floats, 2 actions, conv [16, 32, 32], 128-128 networks,
+//     batch 64;
+// with steps_per_s and cpu_ms_per_step only (the conv products are not counted in
+// a GFLOP/s figure).
+//
 // An optional argument runs only the configurations whose "<algo>_<shape>_t<threads>"
-// contains it (e.g. `bench_learner mpo_flat`).
+// contains it (e.g. `bench_learner mpo_flat`, `bench_learner pixels`).
 //
 // The policy, inference and optimizer sources are compiled in (policies/gaussian,
 // mixture, options; plugins/forward; optimizers/mpo), so the numbers measure the
@@ -55,27 +65,36 @@ struct Result {
   double cpu_ms_per_step = 0;
 };
 
+struct Timing {
+  int steps = 0;
+  double seconds = 0, cpu_seconds = 0;
+};
+
+// Steps after `warm_up` untimed ones (tapes and buffers reach their size): at least
+// `min_steps` and 3 seconds, since a fraction of a second of steps is at the mercy of
+// one scheduler hiccup.
+Timing time_steps(BenchLearner& learner, int warm_up, int min_steps) {
+  for (int i = 0; i < warm_up; ++i) learner.optimizer->step(learner.batch);
+  Timing t;
+  const auto start = Clock::now();
+  const double cpu_start = process_cpu_seconds();
+  while (t.steps < min_steps || t.seconds < 3.0) {
+    learner.optimizer->step(learner.batch);
+    ++t.steps;
+    t.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  }
+  t.cpu_seconds = process_cpu_seconds() - cpu_start;
+  return t;
+}
+
 Result measure(const std::string& algo, int T, int threads) {
   ho2::set_num_threads(threads);
   BenchLearner learner(algo, T);
   ho2::PolicyHead* policy = learner.policy.get();
-  ho2::MpoOptimizer& optimizer = *learner.optimizer;
-  const ho2::SegmentBatch& batch = learner.batch;
   const int K = policy->num_options();
-
-  for (int i = 0; i < 2; ++i) optimizer.step(batch);  // warm-up: tapes and buffers reach their size
-  // At least 5 steps and 3 seconds: a fraction of a second of steps is at the mercy
-  // of one scheduler hiccup.
-  int steps = 0;
-  double seconds = 0;
-  const auto start = Clock::now();
-  const double cpu_start = process_cpu_seconds();
-  while (steps < 5 || seconds < 3.0) {
-    optimizer.step(batch);
-    ++steps;
-    seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  }
-  const double cpu_seconds = process_cpu_seconds() - cpu_start;
+  const Timing timing = time_steps(learner, 2, 5);
+  const int steps = timing.steps;
+  const double seconds = timing.seconds, cpu_seconds = timing.cpu_seconds;
 
   const double R = static_cast<double>(T) * kBatch, R1 = R + kBatch;
   const double pw = weight_count(policy->parameters()), qw = critic_weights(K);
@@ -88,6 +107,29 @@ Result measure(const std::string& algo, int T, int threads) {
   r.gflops = flops * r.steps_per_s * 1e-9;
   r.cpu_ms_per_step = 1e3 * cpu_seconds / steps;
   return r;
+}
+
+struct PixelShape {
+  const char* name;
+  int proprio, action, cameras, size, batch;
+  std::vector<std::string> policy, optimizer;
+};
+
+const std::vector<PixelShape>& pixel_shapes() {
+  static const std::vector<PixelShape> shapes = {
+      {"pixels_bic64", 28, 4, 2, 64, 256, {}, {}},
+      {"pixels_goto32", 28, 2, 1, 32, 64, {"conv_channels=[16, 32, 32]", "torso=[128, 128]"},
+       {"critic_conv_channels=[16, 32, 32]", "critic_torso=[128, 128]"}},
+  };
+  return shapes;
+}
+
+Result measure_pixels(const PixelShape& shape, int threads) {
+  ho2::set_num_threads(threads);
+  BenchLearner learner("ho2", 8, pixel_env(shape.proprio, shape.action, shape.cameras, shape.size), shape.policy,
+                       shape.optimizer, shape.batch);
+  const Timing timing = time_steps(learner, 1, 2);
+  return {timing.steps / timing.seconds, 0, 1e3 * timing.cpu_seconds / timing.steps};
 }
 
 }  // namespace
@@ -106,6 +148,16 @@ int main(int argc, char** argv) {
         std::printf("%s_%s_cpu_ms_per_step_t%d %.3f\n", algo, shape.c_str(), threads, r.cpu_ms_per_step);
         std::fflush(stdout);
       }
+    }
+  }
+  for (const PixelShape& shape : pixel_shapes()) {
+    for (int threads : {1, 2}) {
+      const std::string name = std::string("ho2_") + shape.name + "_t" + std::to_string(threads);
+      if (name.find(filter) == std::string::npos) continue;
+      const Result r = measure_pixels(shape, threads);
+      std::printf("ho2_%s_steps_per_s_t%d %.4f\n", shape.name, threads, r.steps_per_s);
+      std::printf("ho2_%s_cpu_ms_per_step_t%d %.1f\n", shape.name, threads, r.cpu_ms_per_step);
+      std::fflush(stdout);
     }
   }
   return 0;

@@ -43,50 +43,73 @@ ho2::Settings resolve(const ho2::SettingSpec (&table)[N], const char* section, c
   return ho2::resolve_settings(ho2::make_schema(table, N), section, set);
 }
 
-inline std::unique_ptr<ho2::PolicyHead> make_policy(const std::string& algo, const ho2::EnvSpec& env, std::uint64_t seed) {
-  if (algo == "mpo")
-    return std::make_unique<ho2::GaussianPolicy>(resolve(ho2::kGaussianPolicySettings, "policy", {}), env, seed);
-  if (algo == "rhpo")
-    return std::make_unique<ho2::MixturePolicy>(resolve(ho2::kMixturePolicySettings, "policy", {"num_options=4"}), env,
-                                                seed);
-  return std::make_unique<ho2::OptionPolicy>(resolve(ho2::kOptionPolicySettings, "policy", {"num_options=4"}), env,
-                                             seed);
+// The seed's pixel experiments (B.2): `cameras` RGB images of size x size beside
+// `proprio` floats, action `action` (ball_in_cup: 2 cameras 64x64, 28 floats, 4 actions;
+// stacking: 3 cameras).
+inline ho2::EnvSpec pixel_env(int proprio, int action, int cameras, int size) {
+  ho2::EnvSpec env = hopper_like();
+  env.groups = {{"proprio", 0, proprio}};
+  env.observation_size = proprio;
+  env.action_size = action;
+  env.action_low.assign(static_cast<std::size_t>(action), -1.0f);
+  env.action_high.assign(static_cast<std::size_t>(action), 1.0f);
+  for (int c = 0; c < cameras; ++c) env.add_image("camera" + std::to_string(c), size, size);
+  return env;
 }
 
-inline ho2::SegmentBatch random_batch(const ho2::EnvSpec& env, int T, int K, std::uint64_t seed) {
+// `set`: policy settings beside the defaults (e.g. the conv channels).
+inline std::unique_ptr<ho2::PolicyHead> make_policy(const std::string& algo, const ho2::EnvSpec& env, std::uint64_t seed,
+                                                    std::vector<std::string> set = {}) {
+  if (algo == "mpo")
+    return std::make_unique<ho2::GaussianPolicy>(resolve(ho2::kGaussianPolicySettings, "policy", set), env, seed);
+  set.push_back("num_options=4");
+  if (algo == "rhpo")
+    return std::make_unique<ho2::MixturePolicy>(resolve(ho2::kMixturePolicySettings, "policy", set), env, seed);
+  return std::make_unique<ho2::OptionPolicy>(resolve(ho2::kOptionPolicySettings, "policy", set), env, seed);
+}
+
+// Random segments; image columns uniform in [0, 1] as the replay's pixels / 255.
+inline ho2::SegmentBatch random_batch(const ho2::EnvSpec& env, int T, int K, std::uint64_t seed, int batch = kBatch) {
   ho2::Rng rng(seed);
   ho2::SegmentBatch b;
   b.steps = T;
-  b.batch = kBatch;
-  b.observations.resize((T + 1) * kBatch, env.observation_size);
-  for (Eigen::Index i = 0; i < b.observations.size(); ++i) b.observations.data()[i] = static_cast<float>(rng.normal());
-  b.actions.resize(T * kBatch, env.action_size);
+  b.batch = batch;
+  b.observations.resize((T + 1) * batch, env.input_size());
+  for (Eigen::Index r = 0; r < b.observations.rows(); ++r)
+    for (Eigen::Index c = 0; c < b.observations.cols(); ++c)
+      b.observations(r, c) = static_cast<float>(c < env.observation_size ? rng.normal() : rng.uniform());
+  b.actions.resize(T * batch, env.action_size);
   for (Eigen::Index i = 0; i < b.actions.size(); ++i) b.actions.data()[i] = static_cast<float>(2 * rng.uniform() - 1);
-  b.rewards.resize(T * kBatch, 1);
+  b.rewards.resize(T * batch, 1);
   for (Eigen::Index i = 0; i < b.rewards.size(); ++i) b.rewards.data()[i] = static_cast<float>(rng.uniform());
-  b.options.resize(static_cast<std::size_t>(T * kBatch));
+  b.options.resize(static_cast<std::size_t>(T * batch));
   for (int& o : b.options) o = static_cast<int>(rng.next() % static_cast<std::uint64_t>(K));
-  b.discounts.assign(static_cast<std::size_t>(T * kBatch), 1.0f);
-  b.valid.assign(static_cast<std::size_t>(T * kBatch), 1.0f);
-  b.tasks.assign(kBatch, 0);
+  b.discounts.assign(static_cast<std::size_t>(T * batch), 1.0f);
+  b.valid.assign(static_cast<std::size_t>(T * batch), 1.0f);
+  b.tasks.assign(batch, 0);
   return b;
 }
 
 // A policy, its target, the inference and the optimizer of one algorithm, ready to step.
 struct BenchLearner {
-  ho2::EnvSpec env = hopper_like();
+  ho2::EnvSpec env;
   std::unique_ptr<ho2::PolicyHead> policy, target;
   std::unique_ptr<ho2::ForwardInference> inference;
   std::unique_ptr<ho2::MpoOptimizer> optimizer;
   ho2::SegmentBatch batch;
 
-  BenchLearner(const std::string& algo, int T) : policy(make_policy(algo, env, 1)), target(make_policy(algo, env, 2)) {
+  BenchLearner(const std::string& algo, int T) : BenchLearner(algo, T, hopper_like(), {}, {}, kBatch) {}
+  // At `environment` with policy and optimizer settings beside the defaults.
+  BenchLearner(const std::string& algo, int T, ho2::EnvSpec environment, const std::vector<std::string>& policy_set,
+               const std::vector<std::string>& optimizer_set, int batch_size)
+      : env(std::move(environment)), policy(make_policy(algo, env, 1, policy_set)),
+        target(make_policy(algo, env, 2, policy_set)) {
     ho2::Settings inference_settings("inference");
     inference_settings.set("action_conditioning", true);
     inference = std::make_unique<ho2::ForwardInference>(inference_settings);
     const ho2::OptimizerContext context{&env, policy.get(), target.get(), inference.get(), 7};
-    optimizer = std::make_unique<ho2::MpoOptimizer>(resolve(ho2::mpo::kMpoSettings, "optimizer", {}), context);
-    batch = random_batch(env, T, policy->num_options(), 3);
+    optimizer = std::make_unique<ho2::MpoOptimizer>(resolve(ho2::mpo::kMpoSettings, "optimizer", optimizer_set), context);
+    batch = random_batch(env, T, policy->num_options(), 3, batch_size);
   }
 };
 

@@ -18,6 +18,14 @@ add_test(NAME test_killed_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/killed_run.sh 
                                       ${PROJECT_SOURCE_DIR}/configs/pointmass.toml)
 set_tests_properties(test_killed_run PROPERTIES LABELS runtime TIMEOUT 600)
 
+# The small pixel task at CI size (images from the mujoco plugin through replay, conv
+# torsos and video); its learning curve at full size is in docs/vision.md.
+if(TARGET mujoco)
+  add_test(NAME test_pixel_pipeline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pixel_pipeline.sh $<TARGET_FILE:ho2_cli>
+                                            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_pixel_pipeline PROPERTIES LABELS runtime TIMEOUT 600)
+endif()
+
 ho2_add_test(NAME test_learning SOURCES test_learning.cpp LABELS runtime TIMEOUT 900)
 add_dependencies(test_learning pointmass options mixture gaussian forward mpo)
 

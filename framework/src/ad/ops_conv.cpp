@@ -41,6 +41,24 @@ void for_each_tap(const Conv2dShape& s, int i, int j, F&& f) {
   }
 }
 
+// Output pixel (i, j)'s patch: each kernel row is one contiguous run of the image
+// (kernel x channels values) between the zeros of any padding, copied at once.
+template <class T>
+void copy_patch(const T* image, const Conv2dShape& s, int i, int j, T* patch) {
+  const int k = s.kernel, c = s.channels, x0 = j * s.stride - s.padding;
+  const int lo = std::clamp(-x0, 0, k), hi = std::clamp(s.width - x0, lo, k);  // kernel columns inside
+  for (int ki = 0; ki < k; ++ki, patch += k * c) {
+    const int y = i * s.stride - s.padding + ki;
+    if (y < 0 || y >= s.height) {
+      std::fill_n(patch, k * c, T(0));
+      continue;
+    }
+    std::fill_n(patch, lo * c, T(0));
+    std::copy_n(image + (y * s.width + x0 + lo) * c, (hi - lo) * c, patch + lo * c);
+    std::fill_n(patch + hi * c, (k - hi) * c, T(0));
+  }
+}
+
 template <class T>
 void im2col(const MatrixT<T>& images, const Conv2dShape& s, MatrixT<T>& cols) {
   const int oh = s.out_height(), ow = s.out_width(), c = s.channels;
@@ -50,13 +68,7 @@ void im2col(const MatrixT<T>& images, const Conv2dShape& s, MatrixT<T>& cols) {
     for (Eigen::Index n = begin; n < begin + count; ++n) {
       const T* image = images.data() + n * images.cols();
       for (int i = 0; i < oh; ++i)
-        for (int j = 0; j < ow; ++j) {
-          T* row = cols.data() + ((n * oh + i) * ow + j) * patch;
-          for_each_tap(s, i, j, [&](int to, int from) {
-            if (from < 0) std::fill_n(row + to, c, T(0));
-            else std::copy_n(image + from, c, row + to);
-          });
-        }
+        for (int j = 0; j < ow; ++j) copy_patch(image, s, i, j, cols.data() + ((n * oh + i) * ow + j) * patch);
     }
   });
 }
