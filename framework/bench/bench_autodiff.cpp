@@ -132,12 +132,14 @@ int main() {
   constexpr int kConvBatch = 256;
   for (int threads : {1, 2}) {
     ho2::set_num_threads(threads);
-    std::printf("conv_images_per_s_forward_t%d %.1f\n", threads, kConvBatch / conv_torso_seconds(kConvBatch, false));
-    std::printf("conv_images_per_s_train_t%d %.1f\n", threads, kConvBatch / conv_torso_seconds(kConvBatch, true));
-    for (const bool train : {false, true})
+    for (const bool train : {false, true}) {
+      const char* what = train ? "train" : "forward";
+      std::printf("conv_images_per_s_%s_t%d %.1f\n", what, threads, kConvBatch / conv_torso_seconds(kConvBatch, train));
+      std::fflush(stdout);
       if (const auto rate = ho2::bench::onednn_conv_images_per_s(kConvBatch, train, threads))
-        std::printf("onednn_conv_images_per_s_%s_t%d %.1f\n", train ? "train" : "forward", threads, *rate);
-    std::fflush(stdout);
+        std::printf("onednn_conv_images_per_s_%s_t%d %.1f\n", what, threads, *rate);
+      std::fflush(stdout);
+    }
   }
   return 0;
 }

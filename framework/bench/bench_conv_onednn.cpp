@@ -101,18 +101,25 @@ void build(Net& net, int batch, bool train) {
     net.steps.push_back({dnnl::eltwise_backward(elu_back),
                          Args{{DNNL_ARG_DST, s.activated}, {DNNL_ARG_DIFF_DST, diff}, {DNNL_ARG_DIFF_SRC, pre}}});
     const memory::desc src = s.src.get_desc(), bias({l.filters}, kF32, Tag::a);
+    // The backward primitives choose their own filter layouts (`any`): with the
+    // forward's, oneDNN 2.6 falls back to its reference kernels.
+    const memory::desc any_weights({l.filters, l.channels, l.kernel, l.kernel}, kF32, Tag::any);
     const dnnl::convolution_backward_weights::primitive_desc weights_back(
-        {algorithm::convolution_direct, src, s.conv.weights_desc(), bias, dst, {2, 2}, {0, 0}, {0, 0}}, e, s.conv);
+        {algorithm::convolution_direct, src, any_weights, bias, dst, {2, 2}, {0, 0}, {0, 0}}, e, s.conv);
     net.steps.push_back({dnnl::convolution_backward_weights(weights_back),
                          Args{{DNNL_ARG_SRC, s.src}, {DNNL_ARG_DIFF_DST, pre},
                               {DNNL_ARG_DIFF_WEIGHTS, memory(weights_back.diff_weights_desc(), e)},
                               {DNNL_ARG_DIFF_BIAS, memory(bias, e)}}});
     if (i == 0) break;
     const dnnl::convolution_backward_data::primitive_desc data_back(
-        {algorithm::convolution_direct, src, s.conv.weights_desc(), dst, {2, 2}, {0, 0}, {0, 0}}, e, s.conv);
-    memory diff_src(src, e);
+        {algorithm::convolution_direct, src, any_weights, dst, {2, 2}, {0, 0}, {0, 0}}, e, s.conv);
+    memory diff_src(src, e), weights = s.weights;
+    if (data_back.weights_desc() != s.conv.weights_desc()) {  // a reorder per step, as a framework would
+      weights = memory(data_back.weights_desc(), e);
+      net.steps.push_back({dnnl::reorder(s.weights, weights), Args{{DNNL_ARG_FROM, s.weights}, {DNNL_ARG_TO, weights}}});
+    }
     net.steps.push_back({dnnl::convolution_backward_data(data_back),
-                         Args{{DNNL_ARG_DIFF_DST, pre}, {DNNL_ARG_WEIGHTS, s.weights}, {DNNL_ARG_DIFF_SRC, diff_src}}});
+                         Args{{DNNL_ARG_DIFF_DST, pre}, {DNNL_ARG_WEIGHTS, weights}, {DNNL_ARG_DIFF_SRC, diff_src}}});
     diff = diff_src;
   }
 }

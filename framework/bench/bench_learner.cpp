@@ -14,14 +14,17 @@
 // state), critic forward + backward.
 //
 // Pixel shapes (HO2 only: the three algorithms share the conv torsos), T = 8:
-//   ho2_pixels_bic64_*: the seed's ball_in_cup from pixels (B.2): two 64x64 RGB
-//     cameras, 28 floats, 4 actions, conv torsos [128, 64, 64] (kernels 4, 3, 3,
-//     stride 2) in policy and critic, batch 256;
 //   ho2_pixels_goto32_*: the small pixel task (configs/goto_ball_pixels.toml): one
 //     32x32 camera, 28 floats, 2 actions, conv [16, 32, 32], 128-128 networks,
-//     batch 64;
-// with steps_per_s and cpu_ms_per_step only (the conv products are not counted in
-// a GFLOP/s figure).
+//     batch 64, one task;
+//   ho2_pixels_bic64_*: the seed's ball_in_cup from pixels (B.2): two 64x64 RGB
+//     cameras, 28 floats, 4 actions, conv torsos [128, 64, 64] (kernels 4, 3, 3,
+//     stride 2) in policy and critic, one task, batch 32 (at the paper's batch 256
+//     one step needs more than 23 GB: each conv torso keeps its im2col columns for
+//     the backward);
+// with steps_per_s, cpu_ms_per_step and peak_rss_mb (the process's peak resident
+// memory so far, to size machines by) only: the conv products are not counted in a
+// GFLOP/s figure.
 //
 // An optional argument runs only the configurations whose "<algo>_<shape>_t<threads>"
 // contains it (e.g. `bench_learner mpo_flat`, `bench_learner pixels`).
@@ -29,6 +32,8 @@
 // The policy, inference and optimizer sources are compiled in (policies/gaussian,
 // mixture, options; plugins/forward; optimizers/mpo), so the numbers measure the
 // code without plugin-loading overhead.
+#include <sys/resource.h>
+
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -48,6 +53,12 @@ double process_cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double peak_rss_mb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
 double weight_count(ho2::ParameterSet& params) {
@@ -117,9 +128,10 @@ struct PixelShape {
 
 const std::vector<PixelShape>& pixel_shapes() {
   static const std::vector<PixelShape> shapes = {
-      {"pixels_bic64", 28, 4, 2, 64, 256, {}, {}},
+      // The small shape first: the peak resident memory only grows.
       {"pixels_goto32", 28, 2, 1, 32, 64, {"conv_channels=[16, 32, 32]", "torso=[128, 128]"},
        {"critic_conv_channels=[16, 32, 32]", "critic_torso=[128, 128]"}},
+      {"pixels_bic64", 28, 4, 2, 64, 32, {}, {}},
   };
   return shapes;
 }
@@ -157,6 +169,7 @@ int main(int argc, char** argv) {
       const Result r = measure_pixels(shape, threads);
       std::printf("ho2_%s_steps_per_s_t%d %.4f\n", shape.name, threads, r.steps_per_s);
       std::printf("ho2_%s_cpu_ms_per_step_t%d %.1f\n", shape.name, threads, r.cpu_ms_per_step);
+      std::printf("ho2_%s_peak_rss_mb_t%d %.0f\n", shape.name, threads, peak_rss_mb());
       std::fflush(stdout);
     }
   }
