@@ -17,7 +17,7 @@
 //   ho2_pixels_goto32_*: the small pixel task (configs/goto_ball_pixels.toml): one
 //     32x32 camera, 28 floats, 2 actions, conv [16, 32, 32], 128-128 networks,
 //     batch 64, one task;
-//   ho2_pixels_bic64_*: the seed's ball_in_cup from pixels (B.2): two 64x64 RGB
+//   ho2_pixels_bic64_*: the HO2 paper's ball_in_cup from pixels (B.2): two 64x64 RGB
 //     cameras, 28 floats, 4 actions, conv torsos [128, 64, 64] (kernels 4, 3, 3,
 //     stride 2) in policy and critic, one task, batch 32 (at the paper's batch 256
 //     one step needs more than 23 GB: each conv torso keeps its im2col columns for

@@ -43,7 +43,7 @@ ho2::Settings resolve(const ho2::SettingSpec (&table)[N], const char* section, c
   return ho2::resolve_settings(ho2::make_schema(table, N), section, set);
 }
 
-// The seed's pixel experiments (B.2): `cameras` RGB images of size x size beside
+// The HO2 paper's pixel experiments (B.2): `cameras` RGB images of size x size beside
 // `proprio` floats, action `action` (ball_in_cup: 2 cameras 64x64, 28 floats, 4 actions;
 // stacking: 3 cameras).
 inline ho2::EnvSpec pixel_env(int proprio, int action, int cameras, int size) {

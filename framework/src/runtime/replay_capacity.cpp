@@ -2,21 +2,25 @@
 
 #include <fstream>
 #include <string>
+#include <string_view>
 
 #include "ho2/errors.hpp"
 #include "ho2/runtime/replay.hpp"
 
 namespace ho2 {
+namespace {
 
+// MemAvailable in bytes, or -1 when /proc/meminfo does not say.
 std::int64_t available_memory_bytes() {
+  // Lines "Key: value [kB]"; some keys have no unit, so read line by line.
   std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  std::int64_t kib = 0;
-  std::string unit;
-  while (meminfo >> key >> kib >> unit)
-    if (key == "MemAvailable:") return kib * 1024;
+  constexpr std::string_view kKey = "MemAvailable:";
+  for (std::string line; std::getline(meminfo, line);)
+    if (line.starts_with(kKey)) return std::stoll(line.substr(kKey.size())) * 1024;
   return -1;
 }
+
+}  // namespace
 
 std::int64_t replay_capacity_that_fits(const ExperimentConfig& config, const EnvSpec& env) {
   const std::int64_t capacity = config.runner.get_int("replay_capacity");

@@ -13,7 +13,4 @@ namespace ho2 {
 // cannot be read).
 std::int64_t replay_capacity_that_fits(const ExperimentConfig& config, const EnvSpec& env);
 
-// MemAvailable in bytes, or -1 when /proc/meminfo does not say.
-std::int64_t available_memory_bytes();
-
 }  // namespace ho2
