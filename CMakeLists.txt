@@ -7,6 +7,12 @@ endif()
 option(HO2_NATIVE "Generate code for this machine's CPU (-march=native)" ON)
 option(HO2_BUILD_TESTS "Build the test suite" ON)
 set(HO2_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread (empty: none)")
+# A sanitizer build measures nothing worth reporting: it skips the bench_* programs.
+if(HO2_SANITIZE)
+  option(HO2_BUILD_BENCHMARKS "Build the bench_* programs" OFF)
+else()
+  option(HO2_BUILD_BENCHMARKS "Build the bench_* programs" ON)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

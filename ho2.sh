@@ -9,6 +9,7 @@
 # finding halts its test); the thread mode runs the runtime and fault tests only.
 set -euo pipefail
 cd "$(dirname "$0")"
+ROOT=$PWD
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libboost-dev libboost-filesystem-dev
           libtomlplusplus-dev nlohmann-json3-dev libcli11-dev doctest-dev libmujoco-dev libbullet-dev
@@ -75,6 +76,12 @@ case "$cmd" in
     cd "$BUILD_DIR"
     export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}  # two cores: idle OpenMP threads must not spin
     [ "$SANITIZE" = thread ] && set -- -L "runtime|faults" "$@"
+    if [[ "$SANITIZE" == *address* ]]; then
+      # LeakSanitizer's own tracer can crash at exit on a loaded machine: such tests
+      # (and only those) get one rerun (tests/sanitize/rerun_leak_scan_crashes.sh).
+      ctest --output-on-failure -j "$JOBS" "$@" || "$ROOT/tests/sanitize/rerun_leak_scan_crashes.sh"
+      exit
+    fi
     exec ctest --output-on-failure -j "$JOBS" "$@"
     ;;
   build)

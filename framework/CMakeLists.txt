@@ -51,7 +51,7 @@ if(cli_sources)
   target_include_directories(ho2_cli PRIVATE ${HO2_LODEPNG_INCLUDE_DIR})
 endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(HO2_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
 

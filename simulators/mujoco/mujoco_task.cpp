@@ -32,8 +32,8 @@ MujocoTask::MujocoTask(const Settings& settings, MujocoTaskOptions options)
   if (options_.frame_skip < 1 || options_.max_episode_steps < 1)
     throw std::invalid_argument("mujoco: frame_skip and max_episode_steps must be positive");
   install_error_handler();
-  data_ = mj_makeData(model_.get());
-  if (data_ == nullptr) throw std::runtime_error("mujoco: cannot allocate mjData for " + options_.model_file);
+  data_.reset(mj_makeData(model_.get()));
+  if (!data_) throw std::runtime_error("mujoco: cannot allocate mjData for " + options_.model_file);
   valid_qpos_.resize(model_->nq);
   valid_qvel_.resize(model_->nv);
   valid_act_.resize(model_->na);
@@ -50,7 +50,7 @@ MujocoTask::MujocoTask(const Settings& settings, MujocoTaskOptions options)
   }
 }
 
-MujocoTask::~MujocoTask() { mj_deleteData(data_); }
+MujocoTask::~MujocoTask() = default;
 
 std::vector<std::string> MujocoTask::cameras() const {
   std::vector<std::string> names = {"free"};
@@ -108,9 +108,9 @@ void MujocoTask::reset(std::uint64_t seed, int task, std::span<float> observatio
   steps_ = 0;
   episode_over_ = false;
   rng_ = Rng(seed);
-  mj_resetData(model_.get(), data_);
+  mj_resetData(model_.get(), data_.get());
   start_episode(rng_);
-  mj_forward(model_.get(), data_);
+  mj_forward(model_.get(), data_.get());
   warnings_at_start_ = instability_warning_count(*data_);
   save_valid_state();
   write_observation(observation);
@@ -132,10 +132,10 @@ StepResult MujocoTask::step(std::span<const float> action, std::span<float> obse
     // Euler), so RK4 models (the Gym bodies) take mj_step; their sensors describe the
     // state the last physics step started from.
     if (model_->opt.integrator == mjINT_RK4) {
-      mj_step(model_.get(), data_);
+      mj_step(model_.get(), data_.get());
     } else {
-      mj_step2(model_.get(), data_);
-      mj_step1(model_.get(), data_);
+      mj_step2(model_.get(), data_.get());
+      mj_step1(model_.get(), data_.get());
     }
     blew_up = physics_invalid(time_before);
   }
@@ -179,7 +179,7 @@ void MujocoTask::restore_valid_state() {
   std::copy(valid_qpos_.begin(), valid_qpos_.end(), data_->qpos);
   std::copy(valid_qvel_.begin(), valid_qvel_.end(), data_->qvel);
   std::copy(valid_act_.begin(), valid_act_.end(), data_->act);
-  mj_forward(model_.get(), data_);
+  mj_forward(model_.get(), data_.get());
 }
 
 }  // namespace ho2::mujoco

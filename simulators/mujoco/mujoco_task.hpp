@@ -85,7 +85,11 @@ class MujocoTask : public Simulator {
   void restore_valid_state();
 
   std::shared_ptr<const mjModel> model_;
-  mjData* data_ = nullptr;
+  // Freed by the deleter also when a check in the constructor throws after mj_makeData.
+  struct DataDeleter {
+    void operator()(mjData* data) const { mj_deleteData(data); }
+  };
+  std::unique_ptr<mjData, DataDeleter> data_;
   std::unique_ptr<OffscreenRenderer> renderer_;
   std::vector<std::string> image_cameras_;
   std::vector<int> image_camera_ids_;
