@@ -19,9 +19,8 @@
 //     batch 64, one task;
 //   ho2_pixels_bic64_*: the HO2 paper's ball_in_cup from pixels (B.2): two 64x64 RGB
 //     cameras, 28 floats, 4 actions, conv torsos [128, 64, 64] (kernels 4, 3, 3,
-//     stride 2) in policy and critic, one task, batch 32 (at the paper's batch 256
-//     one step needs more than 23 GB: each conv torso keeps its im2col columns for
-//     the backward);
+//     stride 2) in policy and critic, one task, batch 32;
+//   ho2_pixels_bic64_b256_*: the same at the paper's batch 256;
 // with steps_per_s, cpu_ms_per_step and peak_rss_mb (the process's peak resident
 // memory so far, to size machines by) only: the conv products are not counted in a
 // GFLOP/s figure.
@@ -132,6 +131,7 @@ const std::vector<PixelShape>& pixel_shapes() {
       {"pixels_goto32", 28, 2, 1, 32, 64, {"conv_channels=[16, 32, 32]", "torso=[128, 128]"},
        {"critic_conv_channels=[16, 32, 32]", "critic_torso=[128, 128]"}},
       {"pixels_bic64", 28, 4, 2, 64, 32, {}, {}},
+      {"pixels_bic64_b256", 28, 4, 2, 64, 256, {}, {}},
   };
   return shapes;
 }

@@ -2,7 +2,8 @@
 // without padding and stride, values against a direct loop over pixels, kernel
 // entries and channels (float and double, the float path through the project's
 // kernels), the fused activation against elu(conv2d), the torso shapes of the HO2
-// paper's pixel tasks (appendix B.2) and shape errors.
+// paper's pixel tasks (appendix B.2), a batch of several im2col chunks against its
+// images one at a time, and shape errors.
 #include "gradcheck.hpp"
 
 #include <cmath>
@@ -111,6 +112,47 @@ TEST_CASE("the HO2 paper's pixel torso: 64x64x3 through kernels 4, 3, 3 at strid
   CHECK(tape.value(h3).rows() == 2);
   CHECK(tape.value(h3).cols() == 7 * 7 * 64);
   CHECK(tape.value(h3).allFinite());
+}
+
+namespace {
+
+// Gradients (input, filters, bias) of sum(conv2d_elu(x, w, b) .* weights) in float.
+struct ConvGradients {
+  Matrix value, dx, dw, db;
+};
+ConvGradients conv_gradients(const Matrix& x, const Matrix& w, const Matrix& b, const Matrix& weights,
+                             const Conv2dShape& s) {
+  Parameter px{"x", x, Matrix::Zero(x.rows(), x.cols())}, pw{"w", w, Matrix::Zero(w.rows(), w.cols())},
+      pb{"b", b, Matrix::Zero(b.rows(), b.cols())};
+  Tape tape;
+  const Var out = conv2d_elu(tape.param(px), tape.param(pw), tape.param(pb), s);
+  tape.backward(sum(out * tape.constant(weights)));
+  return {tape.value(out), px.grad, pw.grad, pb.grad};
+}
+
+}  // namespace
+
+TEST_CASE("conv2d_elu over a batch of several im2col chunks equals it image by image") {
+  // B.2's second layer: 259 200 column values per image, so 70 images take three
+  // chunks (32, 32, 6); one image alone takes one.
+  const Conv2dShape s{31, 31, 128, 3, 2, 0};
+  const int batch = 70, filters = 4;
+  Rng rng(24);
+  const Matrix x = random_matrix(rng, batch, 31 * 31 * 128).cast<float>();
+  const Matrix w = (random_matrix(rng, 9 * 128, filters) * 0.05).cast<float>();
+  const Matrix b = random_matrix(rng, 1, filters).cast<float>();
+  const Matrix weights = random_matrix(rng, batch, 15 * 15 * filters).cast<float>();
+  const ConvGradients whole = conv_gradients(x, w, b, weights, s);
+  Matrix dw = Matrix::Zero(w.rows(), w.cols()), db = Matrix::Zero(1, filters);
+  for (int n = 0; n < batch; ++n) {
+    const ConvGradients one = conv_gradients(x.row(n), w, b, weights.row(n), s);
+    CHECK((whole.value.row(n) - one.value).cwiseAbs().maxCoeff() < 1e-5f);
+    CHECK((whole.dx.row(n) - one.dx).cwiseAbs().maxCoeff() < 1e-5f);
+    dw += one.dw;
+    db += one.db;
+  }
+  CHECK((whole.dw - dw).cwiseAbs().maxCoeff() < 1e-3f * std::max(1.0f, dw.cwiseAbs().maxCoeff()));
+  CHECK((whole.db - db).cwiseAbs().maxCoeff() < 1e-3f * std::max(1.0f, db.cwiseAbs().maxCoeff()));
 }
 
 TEST_CASE("conv2d: shape errors") {

@@ -1,8 +1,10 @@
-// conv2d and conv2d_elu: im2col of the whole batch into the node's aux (rows: every
-// output pixel of every image; columns: its kernel x kernel x channels patch), one
-// product with the filters, the bias and activation applied as it is stored. The
-// product's (N * pixels) x filters result is, row-major, exactly the N x (pixels *
-// filters) output, so it is written in place.
+// conv2d and conv2d_elu: the batch in chunks of images, each chunk im2col'ed (rows:
+// every output pixel of every image; columns: its kernel x kernel x channels patch)
+// and multiplied with the filters, the bias and activation applied as the product is
+// stored. A chunk's (images * pixels) x filters result is, row-major, exactly its
+// images' rows of the N x (pixels * filters) output, so it is written in place. The
+// backward recomputes the columns chunk by chunk: a node keeps only its output,
+// where a whole batch's columns would be kernel^2 / stride^2 times its input.
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -59,28 +61,50 @@ void copy_patch(const T* image, const Conv2dShape& s, int i, int j, T* patch) {
   }
 }
 
+// The columns of one chunk: at most this many values (32 MB in float), which keeps
+// thousands of rows in each product.
+constexpr Eigen::Index kChunkValues = Eigen::Index(1) << 23;
+
+// Calls f(first image, images) for consecutive chunks of a batch of `images`.
+template <class F>
+void for_each_chunk(Eigen::Index images, const Conv2dShape& s, F&& f) {
+  const Eigen::Index per_image = Eigen::Index(s.out_height()) * s.out_width() * s.kernel * s.kernel * s.channels;
+  const Eigen::Index chunk = std::max<Eigen::Index>(1, kChunkValues / per_image);
+  for (Eigen::Index first = 0; first < images; first += chunk) f(first, std::min(chunk, images - first));
+}
+
+// The calling thread's column buffers (0: the patches, 1: their gradient), reused by
+// every conv node and step, so no chunk pays for fresh pages.
 template <class T>
-void im2col(const MatrixT<T>& images, const Conv2dShape& s, MatrixT<T>& cols) {
+MatrixT<T>& columns_buffer(int use) {
+  thread_local MatrixT<T> buffers[2];
+  return buffers[use];
+}
+
+// The columns of images first .. first + count - 1.
+template <class T>
+void im2col(const MatrixT<T>& images, const Conv2dShape& s, Eigen::Index first, Eigen::Index count, MatrixT<T>& cols) {
   const int oh = s.out_height(), ow = s.out_width(), c = s.channels;
   const Eigen::Index patch = Eigen::Index(s.kernel) * s.kernel * c;
-  cols.resize(images.rows() * oh * ow, patch);
-  parallel_rows(images.rows(), patch * oh * ow, [&](Eigen::Index begin, Eigen::Index count) {
-    for (Eigen::Index n = begin; n < begin + count; ++n) {
-      const T* image = images.data() + n * images.cols();
+  cols.resize(count * oh * ow, patch);
+  parallel_rows(count, patch * oh * ow, [&](Eigen::Index begin, Eigen::Index n_images) {
+    for (Eigen::Index n = begin; n < begin + n_images; ++n) {
+      const T* image = images.data() + (first + n) * images.cols();
       for (int i = 0; i < oh; ++i)
         for (int j = 0; j < ow; ++j) copy_patch(image, s, i, j, cols.data() + ((n * oh + i) * ow + j) * patch);
     }
   });
 }
 
-// The adjoint of im2col: every patch entry's gradient added to the pixel it came from.
+// The adjoint of im2col: every patch entry's gradient added to the pixel of image
+// first + n it came from.
 template <class T>
-void col2im_add(const MatrixT<T>& cols, const Conv2dShape& s, MatrixT<T>& images) {
+void col2im_add(const MatrixT<T>& cols, const Conv2dShape& s, Eigen::Index first, Eigen::Index count, MatrixT<T>& images) {
   const int oh = s.out_height(), ow = s.out_width(), c = s.channels;
   const Eigen::Index patch = cols.cols();
-  parallel_rows(images.rows(), patch * oh * ow, [&](Eigen::Index begin, Eigen::Index count) {
-    for (Eigen::Index n = begin; n < begin + count; ++n) {
-      T* image = images.data() + n * images.cols();
+  parallel_rows(count, patch * oh * ow, [&](Eigen::Index begin, Eigen::Index n_images) {
+    for (Eigen::Index n = begin; n < begin + n_images; ++n) {
+      T* image = images.data() + (first + n) * images.cols();
       for (int i = 0; i < oh; ++i)
         for (int j = 0; j < ow; ++j) {
           const T* row = cols.data() + ((n * oh + i) * ow + j) * patch;
@@ -93,27 +117,35 @@ void col2im_add(const MatrixT<T>& cols, const Conv2dShape& s, MatrixT<T>& images
   });
 }
 
-// Gradients of the convolution for the gradient g at its pre-activation output:
-// dW += cols^T g, db += column sums of g, dx += col2im(g W^T), g viewed as
-// (N * pixels) x filters.
+// Gradients of the convolution for the gradient g at its pre-activation output,
+// g viewed as (N * pixels) x filters and taken a chunk of images at a time:
+// dW += cols^T g, dx += col2im(g W^T); db += the column sums of g.
 template <class T>
 void convolution_backward(BasicTape<T>& tape, TapeNode<T>& n, const MatrixT<T>& g) {
   const Conv2dShape s = decode(n.index);
   const int x = n.inputs[0], w = n.inputs[1], b = n.inputs[2];
+  const MatrixT<T>& xv = tape.value(x);
   const MatrixT<T>& wv = tape.value(w);
-  const MatrixView<const T> grad{g.data(), n.aux.rows(), wv.cols(), wv.cols()};
-  bool first = false;
-  if (tape.node(w).requires_grad) {
-    MatrixT<T>& gw = tape.grad_buffer(w, first);
-    detail::gemm(view(n.aux), Op::kTranspose, grad, Op::kNone, view(gw), !first);
-  }
+  const Eigen::Index filters = wv.cols(), pixels = Eigen::Index(s.out_height()) * s.out_width();
   if (tape.node(b).requires_grad)
-    tape.grad_buffer(b) += Eigen::Map<const MatrixT<T>>(g.data(), n.aux.rows(), wv.cols()).colwise().sum();
-  if (tape.node(x).requires_grad) {
-    n.aux3.resize(n.aux.rows(), n.aux.cols());
-    detail::gemm(grad, Op::kNone, view(wv), Op::kTranspose, view(n.aux3), false);
-    col2im_add(n.aux3, s, tape.grad_buffer(x));
-  }
+    tape.grad_buffer(b) += Eigen::Map<const MatrixT<T>>(g.data(), xv.rows() * pixels, filters).colwise().sum();
+  bool fresh = false;
+  MatrixT<T>* gw = tape.node(w).requires_grad ? &tape.grad_buffer(w, fresh) : nullptr;
+  MatrixT<T>* gx = tape.node(x).requires_grad ? &tape.grad_buffer(x) : nullptr;
+  MatrixT<T>& cols = columns_buffer<T>(0);
+  MatrixT<T>& grad_cols = columns_buffer<T>(1);
+  for_each_chunk(xv.rows(), s, [&](Eigen::Index first, Eigen::Index count) {
+    const MatrixView<const T> grad{g.data() + first * pixels * filters, count * pixels, filters, filters};
+    if (gw) {
+      im2col(xv, s, first, count, cols);
+      detail::gemm(view(cols), Op::kTranspose, grad, Op::kNone, view(*gw), !fresh || first > 0);
+    }
+    if (gx) {
+      grad_cols.resize(count * pixels, wv.rows());
+      detail::gemm(grad, Op::kNone, view(wv), Op::kTranspose, view(grad_cols), false);
+      col2im_add(grad_cols, s, first, count, *gx);
+    }
+  });
 }
 
 template <class T>
@@ -122,8 +154,7 @@ void conv2d_backward(BasicTape<T>& tape, int id) {
   convolution_backward(tape, n, n.grad);
 }
 
-// y = elu(v) keeps only y: aux2 gets the gradient at the pre-activation (aux holds
-// the columns).
+// y = elu(v) keeps only y: aux2 gets the gradient at the pre-activation.
 template <class T>
 void conv2d_elu_backward(BasicTape<T>& tape, int id) {
   TapeNode<T>& n = tape.node(id);
@@ -156,11 +187,14 @@ BasicVar<T> convolve(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, const Conv2dSh
   const MatrixT<T>& wv = tape.value(w.id);
   TapeNode<T>& n = tape.push_node(backward, {x.id, w.id, b.id});
   n.index = encode(s);
-  im2col(xv, s, n.aux);
-  const Eigen::Index filters = wv.cols();
-  n.value.resize(xv.rows(), Eigen::Index(s.out_height()) * s.out_width() * filters);
-  detail::gemm(view(n.aux), Op::kNone, view(wv), Op::kNone, MatrixView<T>{n.value.data(), n.aux.rows(), filters, filters},
-               false, tape.value(b.id).data(), epilogue, 0);
+  const Eigen::Index filters = wv.cols(), pixels = Eigen::Index(s.out_height()) * s.out_width();
+  n.value.resize(xv.rows(), pixels * filters);
+  MatrixT<T>& cols = columns_buffer<T>(0);
+  for_each_chunk(xv.rows(), s, [&](Eigen::Index first, Eigen::Index count) {
+    im2col(xv, s, first, count, cols);
+    const MatrixView<T> out{n.value.data() + first * pixels * filters, count * pixels, filters, filters};
+    detail::gemm(view(cols), Op::kNone, view(wv), Op::kNone, out, false, tape.value(b.id).data(), epilogue, 0);
+  });
   return tape.last();
 }
 

@@ -58,8 +58,9 @@ struct Conv2dShape {
 };
 // x (N x height*width*channels) convolved with w ((kernel * kernel * channels) x
 // filters, rows in (kernel row, kernel column, channel) order) plus the bias row b
-// (1 x filters): N x (out_height * out_width * filters). One im2col of the whole
-// batch and one product (ho2/ad/gemm.hpp); the backward reuses those columns.
+// (1 x filters): N x (out_height * out_width * filters). im2col and one product
+// (ho2/ad/gemm.hpp) per chunk of images; the backward recomputes the columns, so a
+// node holds its output only, whatever the batch.
 template <class T> BasicVar<T> conv2d(BasicVar<T> x, BasicVar<T> w, BasicVar<T> b, const Conv2dShape& shape);
 // elu(conv2d(x, w, b)) as one node, the activation applied as the product is stored
 // and the backward reading the output only (as linear_elu).
