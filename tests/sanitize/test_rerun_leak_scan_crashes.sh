@@ -42,8 +42,8 @@ run() { local rc=0; "$rerun" > out.txt 2>&1 || rc=$?; echo "$rc"; }
 write_log ""; echo "1:crashy.case" > Testing/Temporary/LastTestsFailed.log; echo 0 > crashy_status
 [ "$(run)" -eq 0 ] && grep -q "rerunning once" out.txt || { cat out.txt; fail "the tracer crash alone was not rerun to a pass"; }
 grep -q "crashy.case .*Passed" out.txt || { cat out.txt; fail "the rerun did not run crashy.case"; }
-write_log ""; echo 1 > crashy_status
-[ "$(run)" -ne 0 ] || { cat out.txt; fail "a rerun that fails again passed"; }
+write_log ""; echo "1:crashy.case" > Testing/Temporary/LastTestsFailed.log; echo 1 > crashy_status
+[ "$(run)" -ne 0 ] && grep -q "rerunning once" out.txt || { cat out.txt; fail "a rerun that fails again passed"; }
 write_log ""; printf "1:crashy.case\n2:plain\n" > Testing/Temporary/LastTestsFailed.log
 [ "$(run)" -eq 1 ] && ! grep -q "rerunning" out.txt || { cat out.txt; fail "rerun although another test failed otherwise"; }
 for finding in "==1==ERROR: LeakSanitizer: detected memory leaks" "==1==ERROR: AddressSanitizer: heap-use-after-free" \
