@@ -22,6 +22,11 @@
       <!-- a small head marks the heading; it never touches anything -->
       <geom name="head" type="sphere" size="0.06" pos="0.1 0 0.3" mass="0.5" contype="0" conaffinity="0"/>
       <site name="torso_site" pos="0 0 0" size="0.02"/>
+      <!-- Egocentric top-down view for image observations (the small pixel task): it
+           follows the torso and turns with its heading (image up = +x), looking
+           straight down from 4 m with a 90 degree field of view, so it sees about 8.5 m
+           square of floor centred on the ball. -->
+      <camera name="ego" pos="0 0 4" xyaxes="0 -1 0 1 0 0" fovy="90"/>
       <body name="ball" pos="0 0 0">
         <joint name="roll" type="hinge" axis="0 1 0" damping="0.2" armature="0.01"/>
         <geom name="ball" type="sphere" size="0.25" mass="1"/>

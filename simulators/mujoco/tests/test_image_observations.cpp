@@ -1,9 +1,11 @@
 // Camera images in the observation (image_cameras): one image group per camera
 // after the float groups, the simulator conformance suite passes with them (its
 // bit-wise determinism checks compare the images too), an unknown camera is refused
-// with the model's camera names, and the images show the state.
+// with the model's camera names, and the images show the state (the ball's "ego"
+// camera shows each target where the float `targets` group puts it).
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -71,4 +73,59 @@ TEST_CASE("the top camera sees the targets move between episodes; an unknown cam
     CHECK(what.find("no camera 'ceiling'") != std::string::npos);
     CHECK(what.find("top") != std::string::npos);
   }
+}
+
+namespace {
+
+struct Centroid {
+  double u = 0, v = 0;  // column (left to right) and row (top to bottom), pixel centres
+  int pixels = 0;
+};
+
+// The pixels of the red target (target_0 blended over the floor: red well above green
+// and blue) and their centroid.
+Centroid red_pixels(const std::vector<std::uint8_t>& rgb, int width, int height) {
+  Centroid c;
+  for (int row = 0; row < height; ++row)
+    for (int col = 0; col < width; ++col) {
+      const std::uint8_t* p = &rgb[static_cast<std::size_t>(3 * (row * width + col))];
+      if (p[0] <= p[1] + 40 || p[0] <= p[2] + 40) continue;
+      c.u += col + 0.5;
+      c.v += row + 0.5;
+      ++c.pixels;
+    }
+  if (c.pixels > 0) c.u /= c.pixels, c.v /= c.pixels;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("the ego camera shows a target where the egocentric targets group puts it") {
+  constexpr int kSize = 32;
+  // goto_ball.xml: the camera hangs 4 m above the torso (the ball's centre, 0.25 m up)
+  // with a 90 degree field of view, image up = forward, image right = the ball's right.
+  constexpr double kPixelsPerMetre = kSize / (2.0 * (4.0 + 0.25));
+  const auto sim = goto_ball({"image_cameras=[\"ego\"]", "image_width=32", "image_height=32"});
+  const ho2::EnvSpec& spec = sim->spec();
+  std::vector<float> obs(static_cast<std::size_t>(spec.observation_size));
+  std::vector<std::uint8_t> image(static_cast<std::size_t>(spec.image_bytes));
+  REQUIRE(spec.group("targets") != nullptr);
+  const int targets = spec.group("targets")->offset;  // 3 x (forward, left, up); target_0 first
+  int checked = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    sim->reset(seed, 0, obs);
+    sim->observe_images(image);
+    const double forward = obs[static_cast<std::size_t>(targets)];
+    const double left = obs[static_cast<std::size_t>(targets + 1)];
+    // Only targets wholly inside the view (half a metre of square plus a margin).
+    if (std::abs(forward) > 3.0 || std::abs(left) > 3.0) continue;
+    const Centroid red = red_pixels(image, kSize, kSize);
+    INFO("seed " << seed << ": target at forward " << forward << ", left " << left << "; " << red.pixels
+                 << " red pixels around column " << red.u << ", row " << red.v);
+    REQUIRE(red.pixels >= 9);
+    CHECK(std::abs((kSize / 2.0 - red.v) / kPixelsPerMetre - forward) < 0.4);
+    CHECK(std::abs((kSize / 2.0 - red.u) / kPixelsPerMetre - left) < 0.4);
+    ++checked;
+  }
+  CHECK(checked >= 5);
 }
