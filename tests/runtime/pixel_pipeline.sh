@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The small pixel task (configs/goto_ball_pixels.toml: the rolling ball, targets seen
-# only through a 32x32 top-down camera) through the whole runtime at CI size: 3000
-# env steps in sync mode learn little, so this checks the pipeline, not the curve
+# only through a 32x32 camera that rides above the ball) through the whole runtime at
+# CI size: 2000 env steps in sync mode learn little, so this checks the pipeline, not the curve
 # (docs/vision.md shows the full measured curve). Two runs with one seed write the
 # same metrics (images rendered, stored, sampled and learned from deterministically),
 # evaluations and checkpoints exist, learner steps ran on image batches with finite
@@ -39,7 +39,7 @@ timing="$(column wall_s),$(column env_steps_per_s),$(column learner_steps_per_s)
 cmp -s <(cut -d, --complement -f"$timing" "$csv") <(cut -d, --complement -f"$timing" "$tmp/b/metrics.csv") ||
   fail "two runs with one seed wrote different metrics: $(diff <(cut -d, --complement -f"$timing" "$csv") <(cut -d, --complement -f"$timing" "$tmp/b/metrics.csv") | head -5)"
 
-"$ho2" video "$tmp/a" --camera top --size 32x32 --episodes 1 --out "$tmp/frames" > "$tmp/video.log" 2>&1 ||
+"$ho2" video "$tmp/a" --camera ego --size 32x32 --episodes 1 --out "$tmp/frames" > "$tmp/video.log" 2>&1 ||
   { cat "$tmp/video.log"; fail "video of the pixel run failed"; }
-grep -q "from camera 'top'" "$tmp/video.log" || fail "video did not use the top camera: $(cat "$tmp/video.log")"
+grep -q "from camera 'ego'" "$tmp/video.log" || fail "video did not use the ego camera: $(cat "$tmp/video.log")"
 echo "pixel pipeline: $(echo "$last" | cut -d, -f"$learner") learner steps on image batches, $evals evaluations, deterministic"
