@@ -105,7 +105,8 @@ TEST_CASE("the ego camera shows a target where the egocentric targets group puts
   // goto_ball.xml: the camera hangs 4 m above the torso (the ball's centre, 0.25 m up)
   // with a 90 degree field of view, image up = forward, image right = the ball's right.
   constexpr double kPixelsPerMetre = kSize / (2.0 * (4.0 + 0.25));
-  const auto sim = goto_ball({"image_cameras=[\"ego\"]", "image_width=32", "image_height=32"});
+  const std::string size = std::to_string(kSize);
+  const auto sim = goto_ball({"image_cameras=[\"ego\"]", "image_width=" + size, "image_height=" + size});
   const ho2::EnvSpec& spec = sim->spec();
   std::vector<float> obs(static_cast<std::size_t>(spec.observation_size));
   std::vector<std::uint8_t> image(static_cast<std::size_t>(spec.image_bytes));
