@@ -1,6 +1,6 @@
-// The tape's matrix product (ho2/ad/gemm.hpp): the single-precision packed kernel and
-// the Eigen path against double-precision products, on shapes that hit every edge of
-// the 12 x 32 (AVX-512) and 6 x 16 (AVX2) register tiles and the 256-deep blocking, with and without transposes,
+// The tape's matrix product (ho2/ad/gemm.hpp): the single-precision packed, narrow and
+// shallow kernels and the Eigen path against double-precision products, on shapes that
+// hit every edge of the 12 x 32 (AVX-512) and 6 x 16 (AVX2) register tiles and the 256-deep blocking, with and without transposes,
 // accumulating or starting from a bias row or matrix, on strided views; thread-count
 // independence; the product ops wired through it.
 #include "ho2/ad/ad.hpp"
@@ -26,11 +26,13 @@ struct Shape {
 // Products from tiny (Eigen path) to multi-block (packed path, m and n not multiples
 // of the tile, depth not a multiple of the block), and outputs narrower than a vector
 // (narrow kernel: every output count's row group and its remainder rows, depths below,
-// at and past one vector, rows past a 16-row block).
+// at and past one vector, rows past a 16-row block), and depths below 4 with wide
+// outputs (shallow kernel: depths of 1, 2 and 3, whole row groups and rows left over,
+// blocks of four vectors, single vectors and a partial one).
 const Shape kShapes[] = {{1, 1, 1},    {3, 5, 7},     {12, 32, 256}, {37, 45, 300},  {64, 16, 64},
                          {13, 33, 513}, {256, 256, 256}, {300, 3, 256}, {5, 200, 90}, {17, 1, 16},
                          {131, 2, 33},  {50, 4, 257},  {9, 7, 15},    {23, 11, 100}, {40, 15, 48},
-                         {27, 40, 70}};
+                         {27, 40, 70},  {33, 100, 1},  {70, 256, 3},  {9, 48, 2},    {1, 17, 3}};
 
 Matrix random_float(Rng& rng, int rows, int cols) {
   Matrix m(rows, cols);
@@ -128,12 +130,14 @@ TEST_CASE("gemm gives bit-identical results with one and with two threads") {
   // 5170 rows end in a partial 12-row strip, 5164 in two 8-row strips.
   const std::pair<Op, int> cases[] = {{Op::kNone, 5170}, {Op::kTranspose, 5170}, {Op::kNone, 5164}};
   for (const auto& [op_a, m] : cases) {
-    const Matrix a = stored(rng, op_a, m, 300);
-    for (int n : {260, 256, 3}) {  // B packed, B read in place, a narrow output
+    // n x depth: B packed, B read in place, a narrow output, a shallow product (past
+    // the two-thread threshold)
+    for (const auto& [n, k] : {std::pair{260, 300}, {256, 300}, {3, 300}, {320, 3}}) {
       CAPTURE(int(op_a));
       CAPTURE(m);
       CAPTURE(n);
-      const Matrix b = random_float(rng, 300, n);
+      const Matrix a = stored(rng, op_a, m, k);
+      const Matrix b = random_float(rng, k, n);
       Matrix one(m, n), two(m, n);
       set_num_threads(1);
       detail::gemm(detail::view(a), op_a, detail::view(b), Op::kNone, detail::view(one), false);
@@ -188,11 +192,13 @@ TEST_CASE("float matmul and linear agree with double values and gradients") {
 // to rounding.
 TEST_CASE("float linear_elu equals elu(linear) in values and gradients") {
   Rng rng(12);
-  for (int out : {97, 5}) {  // the packed kernel's epilogue and the narrow kernel's
+  // out x depth: the packed kernel's epilogue, the narrow kernel's, the shallow one's
+  for (const auto& [out, depth] : {std::pair{97, 513}, {5, 513}, {40, 3}}) {
     CAPTURE(out);
-    const Matrix x = random_float(rng, 301, 513), w = random_float(rng, 513, out), bias = random_float(rng, 1, out);
+    const Matrix x = random_float(rng, 301, depth), w = random_float(rng, depth, out),
+                 bias = random_float(rng, 1, out);
     const Matrix g = random_float(rng, 301, out);
-    Parameter px{"x", x, Matrix::Zero(301, 513)}, pw{"w", w, Matrix::Zero(513, out)},
+    Parameter px{"x", x, Matrix::Zero(301, depth)}, pw{"w", w, Matrix::Zero(depth, out)},
         pb{"b", bias, Matrix::Zero(1, out)};
     Parameter qx = px, qw = pw, qb = pb;
     Tape fused_tape, plain_tape;

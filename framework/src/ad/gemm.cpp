@@ -1,7 +1,8 @@
 // The tape's matrix product (see ho2/ad/gemm.hpp): the shape checks, Eigen's kernels
 // (double precision, tiny products, and single precision where the chosen kernel set
 // is Eigen's) and the hand-off to the chosen single-precision kernels
-// (gemm_kernels.hpp: packed_gemm with the set's register tile, its narrow product).
+// (gemm_kernels.hpp: packed_gemm with the set's register tile, its narrow and shallow
+// products).
 #include "ho2/ad/gemm.hpp"
 
 #include "elu.hpp"
@@ -101,9 +102,11 @@ void gemm(std::type_identity_t<MatrixView<const T>> a, Op op_a, std::type_identi
   if constexpr (std::is_same_v<T, float>) {
     const FloatKernels& kernels = float_kernels();
     const double macs = double(m) * double(n) * double(depth);
-    if (kernels.narrow != nullptr && depth > 0 && n < kNarrowCols) {
+    const bool narrow = n < kNarrowCols, shallow = !narrow && depth < kShallowDepth;
+    if (kernels.narrow != nullptr && depth > 0 && (narrow || shallow)) {
       const int threads = omp_in_parallel() || macs < kMinParallelMacs ? 1 : ho2::num_threads();
-      kernels.narrow(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue, threads);
+      (narrow ? kernels.narrow : kernels.shallow)(a, op_a, b, op_b, c, accumulate, bias, bias_stride, epilogue,
+                                                  threads);
       if (row_dot != nullptr) row_dot_from<T>(c, *row_dot);
       return;
     }

@@ -29,9 +29,11 @@ alignas(64) constexpr std::int32_t kMaskWindow[16] = {-1, -1, -1, -1, -1, -1, -1
 struct Avx2 {
   using Reg = __m256;
   using Mask = __m256i;
-  static constexpr int kLanes = 8;
+  static constexpr int kLanes = 8, kRegisters = 16;
   // The narrow kernel's row group: group * n accumulators within 10 of the 16 registers.
   static constexpr int kNarrowAccumulators = 10, kNarrowMaxGroup = 5;
+  // The shallow kernel's rows per call: 2 x 4 accumulators and 2 broadcasts.
+  static constexpr int kShallowRows = 2;
 
   static Reg zero() { return _mm256_setzero_ps(); }
   static Reg set1(float v) { return _mm256_set1_ps(v); }
@@ -83,6 +85,7 @@ struct Avx2 {
 }  // namespace ho2::detail
 
 #include "gemm_narrow.hpp"
+#include "gemm_shallow.hpp"
 #include "gemm_tile.hpp"
 
 namespace ho2::detail {
@@ -101,7 +104,7 @@ namespace {
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
 }  // namespace
 
-const FloatKernels kAvx2Kernels{"avx2", "AVX2 and FMA", &cpu_has_avx2, &packed_gemm<Avx2Tile>, &narrow_gemm<Avx2>,
-                                &elu_entries<Avx2>};
+const FloatKernels kAvx2Kernels{"avx2", "AVX2 and FMA", &cpu_has_avx2, &packed_gemm<Avx2Tile>,
+                                &narrow_gemm<Avx2>, &shallow_gemm<Avx2>, &elu_entries<Avx2>};
 
 }  // namespace ho2::detail

@@ -23,9 +23,11 @@ namespace {
 struct Avx512 {
   using Reg = __m512;
   using Mask = __mmask16;
-  static constexpr int kLanes = 16;
+  static constexpr int kLanes = 16, kRegisters = 32;
   // The narrow kernel's row group: group * n accumulators within 22 of the 32 registers.
   static constexpr int kNarrowAccumulators = 22, kNarrowMaxGroup = 8;
+  // The shallow kernel's rows per call: 4 x 4 accumulators and 4 broadcasts.
+  static constexpr int kShallowRows = 4;
 
   static Reg zero() { return _mm512_setzero_ps(); }
   static Reg set1(float v) { return _mm512_set1_ps(v); }
@@ -76,6 +78,7 @@ struct Avx512 {
 }  // namespace ho2::detail
 
 #include "gemm_narrow.hpp"
+#include "gemm_shallow.hpp"
 #include "gemm_tile.hpp"
 
 namespace ho2::detail {
@@ -95,6 +98,6 @@ bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cp
 }  // namespace
 
 const FloatKernels kAvx512Kernels{"avx512", "AVX-512 F and DQ", &cpu_has_avx512, &packed_gemm<Avx512Tile>,
-                                  &narrow_gemm<Avx512>, &elu_entries<Avx512>};
+                                  &narrow_gemm<Avx512>, &shallow_gemm<Avx512>, &elu_entries<Avx512>};
 
 }  // namespace ho2::detail

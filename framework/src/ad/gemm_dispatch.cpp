@@ -16,7 +16,7 @@ namespace {
 
 bool runs_everywhere() { return true; }
 
-const FloatKernels kEigenKernels{"eigen", "", &runs_everywhere, nullptr, nullptr, nullptr};
+const FloatKernels kEigenKernels{"eigen", "", &runs_everywhere, nullptr, nullptr, nullptr, nullptr};
 
 const FloatKernels& choose_float_kernels() {
   __builtin_cpu_init();  // safe however early the first product runs

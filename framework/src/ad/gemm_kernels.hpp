@@ -10,9 +10,11 @@
 namespace ho2::detail {
 
 // Products below this many multiply-adds go to Eigen's kernels: packing costs more
-// than it saves. Outputs narrower than kNarrowCols go to the narrow kernel.
+// than it saves. Outputs narrower than kNarrowCols go to the narrow kernel, depths
+// below kShallowDepth (and outputs at least kNarrowCols wide) to the shallow one.
 inline constexpr double kMinPackedMacs = double(1 << 16);
 inline constexpr Eigen::Index kNarrowCols = 16;
+inline constexpr Eigen::Index kShallowDepth = 4;
 // Below this many multiply-adds, one thread: a fork/join and the shared panel cost more.
 inline constexpr double kMinParallelMacs = 64.0 * kMinPackedMacs;
 
@@ -77,7 +79,7 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
 
 // One instruction set's kernels. The packed product is packed_gemm of its tile; the
 // narrow one takes outputs of 1 .. kNarrowCols - 1 columns and a depth of at least 1,
-// over `threads` threads; elu writes y[i] = elu(x[i]) for n entries (x == y allowed),
+// the shallow one depths of 1 .. kShallowDepth - 1, both over `threads` threads; elu writes y[i] = elu(x[i]) for n entries (x == y allowed),
 // the same values as the products' fused epilogue. The Eigen set has none of them.
 struct FloatKernels {
   const char* name;      // what `ho2 --version` and HO2_KERNELS call it
@@ -88,6 +90,8 @@ struct FloatKernels {
                  const RowDot<float>* row_dot);
   void (*narrow)(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
                  bool accumulate, const float* bias, Eigen::Index bias_stride, Epilogue epilogue, int threads);
+  void (*shallow)(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
+                  bool accumulate, const float* bias, Eigen::Index bias_stride, Epilogue epilogue, int threads);
   void (*elu)(const float* x, float* y, Eigen::Index n);
 };
 

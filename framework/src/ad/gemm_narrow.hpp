@@ -93,10 +93,18 @@ void finish_rows(const NarrowProduct<V>& p, Eigen::Index row, const float* bt, E
     for (int j = 0; j < N; ++j) p.finish(row + g, j, out[g][j]);
 }
 
+// Column blocks per kernel call for a transposed A and n outputs: group * n
+// accumulators, the n broadcasts of op(B)'s row and a loaded vector in V's registers.
+template <class V>
+constexpr int column_group_size(int n) {
+  return std::max(1, std::min(V::kNarrowMaxGroup, (V::kRegisters - n - 2) / n));
+}
+
 // Rows row .. row + kLanes G - 1 of c for a transposed A (stored depth x m): lane l
-// of block g is row row + kLanes g + l, rows past m masked off.
-template <class V, int N, int G>
-void finish_columns(const NarrowProduct<V>& p, Eigen::Index row) {
+// of block g is row row + kLanes g + l, rows past m masked off (`masked`: the group
+// reaches past m). bt holds op(B) transposed, N rows kp apart.
+template <class V, int N, int G, bool masked>
+void finish_columns(const NarrowProduct<V>& p, Eigen::Index row, const float* bt, Eigen::Index kp) {
   using Reg = typename V::Reg;
   constexpr int kLanes = V::kLanes;
   const Eigen::Index m = p.c.rows, depth = p.a.rows, stride = p.a.stride;
@@ -110,14 +118,14 @@ void finish_columns(const NarrowProduct<V>& p, Eigen::Index row) {
     for (int j = 0; j < N; ++j) acc[g][j] = V::zero();
   for (Eigen::Index k = 0; k < depth; ++k) {
     const float* ak = p.a.data + k * stride + row;
-    Reg av[G];
-#pragma GCC unroll 8
-    for (int g = 0; g < G; ++g) av[g] = V::load_masked(ak + g * kLanes, mask[g]);
+    Reg bk[N];
 #pragma GCC unroll 15
-    for (int j = 0; j < N; ++j) {
-      const Reg bj = V::set1(p.b_at(k, j));
+    for (int j = 0; j < N; ++j) bk[j] = V::set1(bt[j * kp + k]);
 #pragma GCC unroll 8
-      for (int g = 0; g < G; ++g) acc[g][j] = V::fmadd(av[g], bj, acc[g][j]);
+    for (int g = 0; g < G; ++g) {
+      const Reg av = masked ? V::load_masked(ak + g * kLanes, mask[g]) : V::loadu(ak + g * kLanes);
+#pragma GCC unroll 15
+      for (int j = 0; j < N; ++j) acc[g][j] = V::fmadd(av, bk[j], acc[g][j]);
     }
   }
   alignas(64) float lanes[kLanes];
@@ -164,17 +172,19 @@ void for_groups(const NarrowProduct<V>& p, Eigen::Index count, F&& f) {
 
 template <class V, int N>
 void narrow_product(const NarrowProduct<V>& p) {
-  constexpr int G = group_size<V>(N);
   const Eigen::Index m = p.c.rows;
-  if (p.op_a == Op::kTranspose) {
-    constexpr Eigen::Index rows_per_group = Eigen::Index(G) * V::kLanes;
-    for_groups(p, (m + rows_per_group - 1) / rows_per_group,
-               [&](Eigen::Index g) { finish_columns<V, N, G>(p, g * rows_per_group); });
-    return;
-  }
-  const Eigen::Index depth = p.a.cols;
+  const Eigen::Index depth = p.op_a == Op::kTranspose ? p.a.rows : p.a.cols;
   const Eigen::Index kp = (depth + V::kLanes - 1) / V::kLanes * V::kLanes;
   const float* bt = transposed_b(p, N, depth, kp);
+  if (p.op_a == Op::kTranspose) {
+    constexpr int G = column_group_size<V>(N);
+    constexpr Eigen::Index rows_per_group = Eigen::Index(G) * V::kLanes;
+    const Eigen::Index full = m / rows_per_group;
+    for_groups(p, full, [&](Eigen::Index g) { finish_columns<V, N, G, false>(p, g * rows_per_group, bt, kp); });
+    if (full * rows_per_group < m) finish_columns<V, N, G, true>(p, full * rows_per_group, bt, kp);
+    return;
+  }
+  constexpr int G = group_size<V>(N);
   const Eigen::Index full = m / G;
   for_groups(p, full, [&](Eigen::Index g) { finish_rows<V, N, G>(p, g * G, bt, kp); });
   for (Eigen::Index row = full * G; row < m; ++row) finish_rows<V, N, 1>(p, row, bt, kp);
