@@ -362,5 +362,41 @@ TEST_CASE("float elu is accurate over the whole range and keeps inf and NaN") {
   CHECK(std::isnan(s(0, 2)));
 }
 
+// The single-precision tanh (tanh_vector.hpp with the AVX-512 and AVX2 kernels, the
+// tanh op's and layer_norm_tanh's; Eigen's with the Eigen kernels) against double
+// precision over the whole range: within 5 x 2^-24 of tanh(v) relative (the rational
+// reaches 4.5 x 2^-24 here, Eigen's 4.3), exact for tiny v, +-1 for +-inf and
+// NaN for NaN; dense on [0, 1], where the quotient does most of its work, and around
+// the clamp at 9.
+TEST_CASE("float tanh is accurate over the whole range and keeps inf and NaN") {
+  std::vector<float> v;
+  for (double e = -30; e <= 2; e += 0.01) {
+    v.push_back(float(std::pow(10.0, e)));
+    v.push_back(-float(std::pow(10.0, e)));
+  }
+  for (float x = 0.0f; x < 1.0f; x += 1.0f / 65536.0f) v.push_back(x);
+  for (float x = 8.9f; x < 9.1f; x += 1.0f / 65536.0f) v.push_back(x);
+  for (float s : {1e-30f, 1e-10f, 1e30f}) v.push_back(s);
+  const Eigen::Index n = Eigen::Index(v.size());
+  Tape tape;
+  tape.set_requires_grad(false);
+  const Matrix& y = tape.value(tanh(tape.constant(Eigen::Map<const Matrix>(v.data(), 1, n))));
+  double worst = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double x = v[std::size_t(i)], exact = std::tanh(x);
+    CAPTURE(x);
+    if (std::abs(x) < 1e-4) CHECK(y(0, i) == v[std::size_t(i)]);
+    if (x == 0) continue;
+    worst = std::max(worst, std::abs(double(y(0, i)) - exact) / std::abs(exact));
+  }
+  MESSAGE("largest relative error ", worst, " (", worst / std::ldexp(1.0, -24), " x 2^-24)");
+  CHECK(worst <= 5 * std::ldexp(1.0, -24));
+  const float special[] = {-INFINITY, INFINITY, NAN};
+  const Matrix& s = tape.value(tanh(tape.constant(Eigen::Map<const Matrix>(special, 1, 3))));
+  CHECK(s(0, 0) == -1.0f);
+  CHECK(s(0, 1) == 1.0f);
+  CHECK(std::isnan(s(0, 2)));
+}
+
 }  // namespace
 }  // namespace ho2

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -52,6 +53,12 @@ struct Avx2 {
   static Reg mul(Reg a, Reg b) { return _mm256_mul_ps(a, b); }
   static Reg fmadd(Reg a, Reg b, Reg c) { return _mm256_fmadd_ps(a, b, c); }
   static Reg fnmadd(Reg a, Reg b, Reg c) { return _mm256_fnmadd_ps(a, b, c); }
+  static Reg div(Reg a, Reg b) { return _mm256_div_ps(a, b); }
+  // a where a > b (a < b), else b: b when either is NaN.
+  static Reg max(Reg a, Reg b) { return _mm256_max_ps(a, b); }
+  static Reg min(Reg a, Reg b) { return _mm256_min_ps(a, b); }
+  // v with the lanes outside m set to zero.
+  static Reg keep(Reg v, Mask m) { return _mm256_and_ps(v, _mm256_castsi256_ps(m)); }
   // ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7)).
   static float sum_lanes(Reg v) {
     __m128 s = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
@@ -85,6 +92,7 @@ struct Avx2 {
 }  // namespace ho2::detail
 
 #include "gemm_narrow.hpp"
+#include "layer_norm_vector.hpp"
 #include "gemm_shallow.hpp"
 #include "gemm_tile.hpp"
 
@@ -104,7 +112,14 @@ namespace {
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
 }  // namespace
 
-const FloatKernels kAvx2Kernels{"avx2", "AVX2 and FMA", &cpu_has_avx2, &packed_gemm<Avx2Tile>,
-                                &narrow_gemm<Avx2>, &shallow_gemm<Avx2>, &elu_entries<Avx2>};
+const FloatKernels kAvx2Kernels{"avx2",
+                                "AVX2 and FMA",
+                                &cpu_has_avx2,
+                                &packed_gemm<Avx2Tile>,
+                                &narrow_gemm<Avx2>,
+                                &shallow_gemm<Avx2>,
+                                &elu_entries<Avx2>,
+                                &tanh_entries<Avx2>,
+                                &layer_norm_block<Avx2>};
 
 }  // namespace ho2::detail

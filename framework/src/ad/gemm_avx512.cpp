@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -44,6 +45,12 @@ struct Avx512 {
   static Reg mul(Reg a, Reg b) { return _mm512_mul_ps(a, b); }
   static Reg fmadd(Reg a, Reg b, Reg c) { return _mm512_fmadd_ps(a, b, c); }
   static Reg fnmadd(Reg a, Reg b, Reg c) { return _mm512_fnmadd_ps(a, b, c); }
+  static Reg div(Reg a, Reg b) { return _mm512_div_ps(a, b); }
+  // a where a > b (a < b), else b: b when either is NaN.
+  static Reg max(Reg a, Reg b) { return _mm512_max_ps(a, b); }
+  static Reg min(Reg a, Reg b) { return _mm512_min_ps(a, b); }
+  // v with the lanes outside m set to zero.
+  static Reg keep(Reg v, Mask m) { return _mm512_maskz_mov_ps(m, v); }
   // In _mm512_reduce_add_ps's order (halves, then quarters, then pairs), its 256-bit
   // halves taken by shuffles: its own extract trips GCC 12's -Wuninitialized under a
   // target pragma.
@@ -78,6 +85,7 @@ struct Avx512 {
 }  // namespace ho2::detail
 
 #include "gemm_narrow.hpp"
+#include "layer_norm_vector.hpp"
 #include "gemm_shallow.hpp"
 #include "gemm_tile.hpp"
 
@@ -97,7 +105,14 @@ namespace {
 bool cpu_has_avx512() { return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"); }
 }  // namespace
 
-const FloatKernels kAvx512Kernels{"avx512", "AVX-512 F and DQ", &cpu_has_avx512, &packed_gemm<Avx512Tile>,
-                                  &narrow_gemm<Avx512>, &shallow_gemm<Avx512>, &elu_entries<Avx512>};
+const FloatKernels kAvx512Kernels{"avx512",
+                                  "AVX-512 F and DQ",
+                                  &cpu_has_avx512,
+                                  &packed_gemm<Avx512Tile>,
+                                  &narrow_gemm<Avx512>,
+                                  &shallow_gemm<Avx512>,
+                                  &elu_entries<Avx512>,
+                                  &tanh_entries<Avx512>,
+                                  &layer_norm_block<Avx512>};
 
 }  // namespace ho2::detail

@@ -1,11 +1,14 @@
-// Which single-precision kernels this process runs (gemm_kernels.hpp): chosen once,
-// on first use, from the CPU (libgcc's __builtin_cpu_supports, which also checks that
-// the OS saves the vector registers), best first: AVX-512 F + DQ, AVX2 + FMA, Eigen's.
+// Which single-precision kernels this process runs (gemm_kernels.hpp: products, elu,
+// tanh, layer norm rows): chosen once, on first use, from the CPU (libgcc's
+// __builtin_cpu_supports, which also checks that the OS saves the vector registers),
+// best first: AVX-512 F + DQ, AVX2 + FMA, Eigen's.
 // HO2_KERNELS=eigen|avx2|avx512 forces a set (benchmarks compare them on one
 // machine); a set the CPU lacks is refused, since its first instruction would kill
 // the process with SIGILL.
 #include "elu.hpp"
 #include "gemm_kernels.hpp"
+#include "layer_norm_rows.hpp"
+#include "tanh.hpp"
 
 #include <cstdlib>
 #include <stdexcept>
@@ -16,7 +19,7 @@ namespace {
 
 bool runs_everywhere() { return true; }
 
-const FloatKernels kEigenKernels{"eigen", "", &runs_everywhere, nullptr, nullptr, nullptr, nullptr};
+const FloatKernels kEigenKernels{"eigen", "", &runs_everywhere, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
 
 const FloatKernels& choose_float_kernels() {
   __builtin_cpu_init();  // safe however early the first product runs
@@ -40,6 +43,12 @@ void eigen_elu(const T* x, T* y, Eigen::Index n) {
   Eigen::Map<Entries>(y, n) = Eigen::Map<const Entries>(x, n).unaryExpr(EluFunctor<T>{});
 }
 
+template <class T>
+void eigen_tanh(const T* x, T* y, Eigen::Index n) {
+  using Entries = Eigen::Array<T, Eigen::Dynamic, 1>;
+  Eigen::Map<Entries>(y, n) = Eigen::Map<const Entries>(x, n).tanh();
+}
+
 }  // namespace
 
 const FloatKernels& float_kernels() {
@@ -56,5 +65,20 @@ void elu(const float* x, float* y, Eigen::Index n) {
 }
 
 void elu(const double* x, double* y, Eigen::Index n) { eigen_elu(x, y, n); }
+
+void tanh(const float* x, float* y, Eigen::Index n) {
+  const FloatKernels& kernels = float_kernels();
+  if (kernels.tanh != nullptr) return kernels.tanh(x, y, n);
+  eigen_tanh(x, y, n);
+}
+
+void tanh(const double* x, double* y, Eigen::Index n) { eigen_tanh(x, y, n); }
+
+bool layer_norm_rows(const LayerNormBlock& block) {
+  const FloatKernels& kernels = float_kernels();
+  if (kernels.layer_norm == nullptr) return false;
+  kernels.layer_norm(block);
+  return true;
+}
 
 }  // namespace ho2::detail

@@ -1,11 +1,13 @@
 #pragma once
-// The single-precision kernel sets behind detail::gemm (ho2/ad/gemm.hpp) and the elu
-// (elu.hpp), one per instruction set. Every build compiles all of them, each file's
+// The single-precision kernel sets behind detail::gemm (ho2/ad/gemm.hpp), the elu
+// (elu.hpp), the tanh (tanh.hpp) and the layer norm's rows (layer_norm_rows.hpp), one
+// per instruction set. Every build compiles all of them, each file's
 // kernels with its instruction set enabled for those functions alone (#pragma GCC
 // target), so a portable build carries the AVX-512 and the AVX2 + FMA kernels and
 // runs the best one the CPU has; gemm_dispatch.cpp chooses once per process.
 // Internal to src/ad/.
 #include "ho2/ad/gemm.hpp"
+#include "layer_norm_rows.hpp"
 
 namespace ho2::detail {
 
@@ -79,8 +81,10 @@ void packed_gemm(MatrixView<const float> a, Op op_a, MatrixView<const float> b, 
 
 // One instruction set's kernels. The packed product is packed_gemm of its tile; the
 // narrow one takes outputs of 1 .. kNarrowCols - 1 columns and a depth of at least 1,
-// the shallow one depths of 1 .. kShallowDepth - 1, both over `threads` threads; elu writes y[i] = elu(x[i]) for n entries (x == y allowed),
-// the same values as the products' fused epilogue. The Eigen set has none of them.
+// the shallow one depths of 1 .. kShallowDepth - 1, both over `threads` threads; elu
+// writes y[i] = elu(x[i]) for n entries (x == y allowed), the same values as the
+// products' fused epilogue, tanh likewise; layer_norm computes a block of rows. The
+// Eigen set has none of them.
 struct FloatKernels {
   const char* name;      // what `ho2 --version` and HO2_KERNELS call it
   const char* features;  // the CPU features it needs, named in the error when they are missing
@@ -93,6 +97,8 @@ struct FloatKernels {
   void (*shallow)(MatrixView<const float> a, Op op_a, MatrixView<const float> b, Op op_b, MatrixView<float> c,
                   bool accumulate, const float* bias, Eigen::Index bias_stride, Epilogue epilogue, int threads);
   void (*elu)(const float* x, float* y, Eigen::Index n);
+  void (*tanh)(const float* x, float* y, Eigen::Index n);
+  void (*layer_norm)(const LayerNormBlock& block);
 };
 
 extern const FloatKernels kAvx512Kernels;  // gemm_avx512.cpp

@@ -4,10 +4,9 @@
 #include "ho2/ad/ops.hpp"
 #include "ho2/ad/parallel.hpp"
 
+#include "layer_norm_rows.hpp"
+
 #include <cmath>
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 #include <stdexcept>
 
 namespace ho2 {
@@ -55,13 +54,11 @@ void layer_norm_backward(BasicTape<T>& tape, int id) {
   });
 }
 
-// The forward's row kernels. Row i: aux2(i) = [rstd, mean] with
-// rstd = 1 / sqrt(var + eps); then y = f((x - mean) * (rstd * gain) + bias), or with
-// xhat kept (a backward follows), xhat = (x - mean) * rstd and y = f(xhat * gain + bias),
-// f = tanh or the identity. The generic form is Eigen's; single precision on AVX-512
-// below sums a row in four independent vector chains and stores full vectors
-// unmasked (a 512 x 256 layer-norm-tanh, run 20 times per E-step, took 46 us with
-// Eigen's row expressions and 34 us with these kernels on the benchmark machine).
+// The forward's rows in Eigen's expressions (double precision, and single precision
+// where the chosen kernel set has no layer norm; layer_norm_rows.hpp has the vector
+// code). Row i: aux2(i) = [rstd, mean] with rstd = 1 / sqrt(var + eps); then
+// y = f((x - mean) * (rstd * gain) + bias), or with xhat kept (a backward follows),
+// xhat = (x - mean) * rstd and y = f(xhat * gain + bias), f = tanh or the identity.
 template <class T>
 struct LayerNormRows {
   const MatrixT<T>& x;
@@ -92,84 +89,24 @@ struct LayerNormRows {
     if (then_tanh) out = (xh * g + b).tanh();
     else out = xh * g + b;
   }
-};
-
-#if defined(__AVX512F__)
-template <>
-struct LayerNormRows<float> {
-  const MatrixT<float>& x;
-  const MatrixT<float>& gain;
-  const MatrixT<float>& bias;
-  float eps;
-  bool then_tanh;
-
-  __mmask16 tail() const { return __mmask16((1u << (x.cols() % 16)) - 1); }
-
-  // Sum of f(row segment) over the row in four independent chains; f gets a vector
-  // and the lane mask (masked-off lanes must contribute zero).
-  template <class F>
-  float row_sum(const float* row, F f) const {
-    const Eigen::Index c = x.cols();
-    __m512 a0 = _mm512_setzero_ps(), a1 = a0, a2 = a0, a3 = a0;
-    Eigen::Index j = 0;
-    for (; j + 64 <= c; j += 64) {
-      a0 = _mm512_add_ps(a0, f(_mm512_loadu_ps(row + j), __mmask16(0xFFFF)));
-      a1 = _mm512_add_ps(a1, f(_mm512_loadu_ps(row + j + 16), __mmask16(0xFFFF)));
-      a2 = _mm512_add_ps(a2, f(_mm512_loadu_ps(row + j + 32), __mmask16(0xFFFF)));
-      a3 = _mm512_add_ps(a3, f(_mm512_loadu_ps(row + j + 48), __mmask16(0xFFFF)));
-    }
-    for (; j < c; j += 16) {
-      const __mmask16 k = j + 16 <= c ? __mmask16(0xFFFF) : tail();
-      a0 = _mm512_add_ps(a0, f(_mm512_maskz_loadu_ps(k, row + j), k));
-    }
-    return _mm512_reduce_add_ps(_mm512_add_ps(_mm512_add_ps(a0, a1), _mm512_add_ps(a2, a3)));
-  }
-
-  void statistics(Eigen::Index i, float* stats) const {
-    const float* row = x.data() + i * x.cols();
-    const float inv_cols = 1.0f / static_cast<float>(x.cols());
-    const float mean = row_sum(row, [](__m512 v, __mmask16) { return v; }) * inv_cols;
-    const __m512 m = _mm512_set1_ps(mean);
-    const float var = row_sum(row, [m](__m512 v, __mmask16 k) {
-                        const __m512 d = _mm512_maskz_sub_ps(k, v, m);
-                        return _mm512_mul_ps(d, d);
-                      }) * inv_cols;
-    stats[1] = mean;
-    stats[0] = 1.0f / std::sqrt(var + eps);
-  }
-
-  // Columns [j, j + 16) of row i's output; masked (k) only for the last, partial vector
-  // (masked stores ran at about half speed even with every lane set).
-  template <bool masked>
-  void output_vector(const float* row, Eigen::Index j, __mmask16 k, __m512 m, __m512 rstd, float* xhat,
-                     float* y) const {
-    auto load = [k](const float* p) { return masked ? _mm512_maskz_loadu_ps(k, p) : _mm512_loadu_ps(p); };
-    auto store = [k](float* p, __m512 v) {
-      if constexpr (masked) _mm512_mask_storeu_ps(p, k, v);
-      else _mm512_storeu_ps(p, v);
-    };
-    const __m512 d = _mm512_sub_ps(load(row + j), m);
-    const __m512 g = load(gain.data() + j), b = load(bias.data() + j);
-    __m512 v;
-    if (xhat == nullptr) {
-      v = _mm512_fmadd_ps(d, _mm512_mul_ps(rstd, g), b);
-    } else {
-      const __m512 xh = _mm512_mul_ps(d, rstd);
-      store(xhat + j, xh);
-      v = _mm512_fmadd_ps(xh, g, b);
-    }
-    store(y + j, then_tanh ? Eigen::internal::ptanh(v) : v);
-  }
-
-  void output(Eigen::Index i, const float* stats, float* xhat, float* y) const {
-    const float* row = x.data() + i * x.cols();
-    const Eigen::Index c = x.cols(), full = c - c % 16;
-    const __m512 m = _mm512_set1_ps(stats[1]), rstd = _mm512_set1_ps(stats[0]);
-    for (Eigen::Index j = 0; j < full; j += 16) output_vector<false>(row, j, 0, m, rstd, xhat, y);
-    if (full < c) output_vector<true>(row, full, tail(), m, rstd, xhat, y);
+  // Rows s .. s + c - 1, statistics for the whole block first: consecutive rows'
+  // reduction chains then overlap instead of each waiting on the row before.
+  void block(Index s, Index c, T* stats, T* xhat, T* y) const {
+    const Index cols = x.cols();
+    for (Index i = s; i < s + c; ++i) statistics(i, stats + 2 * i);
+    for (Index i = s; i < s + c; ++i)
+      output(i, stats + 2 * i, xhat != nullptr ? xhat + i * cols : nullptr, y + i * cols);
   }
 };
-#endif
+
+// The single-precision block through the chosen kernel set where it has a layer norm.
+bool vector_block(const LayerNormRows<float>& rows, Index s, Index c, float* stats, float* xhat, float* y) {
+  const Index cols = rows.x.cols();
+  return detail::layer_norm_rows({rows.x.data() + s * cols, c, cols, rows.gain.data(), rows.bias.data(), rows.eps,
+                                  rows.then_tanh, stats + 2 * s, xhat != nullptr ? xhat + s * cols : nullptr,
+                                  y + s * cols});
+}
+bool vector_block(const LayerNormRows<double>&, Index, Index, double*, double*, double*) { return false; }
 
 template <class T>
 BasicVar<T> layer_norm_node(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, T eps, bool then_tanh) {
@@ -189,13 +126,10 @@ BasicVar<T> layer_norm_node(BasicVar<T> x, BasicVar<T> gain, BasicVar<T> bias, T
   const bool keep_xhat = n.requires_grad;
   if (keep_xhat) n.aux.resize(xv.rows(), xv.cols());
   const LayerNormRows<T> rows{xv, gv, bv, eps, then_tanh};
-  const Index cols = xv.cols();
-  parallel_rows(xv.rows(), cols, [&](Index s, Index c) {
-    // Statistics for the whole block first: consecutive rows' reduction chains then
-    // overlap instead of each waiting on the row before.
-    for (Index i = s; i < s + c; ++i) rows.statistics(i, n.aux2.data() + 2 * i);
-    for (Index i = s; i < s + c; ++i)
-      rows.output(i, n.aux2.data() + 2 * i, keep_xhat ? n.aux.data() + i * cols : nullptr, n.value.data() + i * cols);
+  T* xhat = keep_xhat ? n.aux.data() : nullptr;
+  parallel_rows(xv.rows(), xv.cols(), [&](Index s, Index c) {
+    if (!vector_block(rows, s, c, n.aux2.data(), xhat, n.value.data()))
+      rows.block(s, c, n.aux2.data(), xhat, n.value.data());
   });
   return tape.last();
 }

@@ -4,6 +4,7 @@
 #include "ho2/ad/parallel.hpp"
 
 #include "elu.hpp"
+#include "tanh.hpp"
 
 namespace ho2 {
 namespace {
@@ -20,7 +21,9 @@ struct LogOp {
   template <class X, class Y, class G> static auto df(const X& x, const Y&, const G& g) { return g / x; }
 };
 struct TanhOp {
-  template <class X> static auto f(const X& x) { return x.tanh(); }
+  // Over contiguous entries: the chosen kernels' tanh in single precision (tanh.hpp,
+  // the same values as layer_norm_tanh's), Eigen's in double.
+  template <class T> static void entries(const T* x, T* y, Eigen::Index n) { detail::tanh(x, y, n); }
   template <class X, class Y, class G> static auto df(const X&, const Y& y, const G& g) {
     return g * (Scalar<Y>(1) - y.square());
   }
