@@ -48,14 +48,22 @@ template <class V>
   return V::elu_select(v, exp_nonpositive<V>(V::elu_argument(v)));
 }
 
-// y[i] = elu(x[i]) for n entries; the last, partial vector masked.
-template <class V>
-void elu_entries(const float* x, float* y, Eigen::Index n) {
+// y[i] = f(x[i]) for n entries, f a function of one vector (a template argument: a
+// lambda's call operator would fall outside the instruction set's target region);
+// the last, partial vector masked.
+template <class V, typename V::Reg (*f)(typename V::Reg)>
+void map_entries(const float* x, float* y, Eigen::Index n) {
   Eigen::Index i = 0;
-  for (; i + V::kLanes <= n; i += V::kLanes) V::storeu(y + i, elu_vector<V>(V::loadu(x + i)));
+  for (; i + V::kLanes <= n; i += V::kLanes) V::storeu(y + i, f(V::loadu(x + i)));
   if (i == n) return;
   const typename V::Mask rest = V::first(int(n - i));
-  V::store_masked(y + i, elu_vector<V>(V::load_masked(x + i, rest)), rest);
+  V::store_masked(y + i, f(V::load_masked(x + i, rest)), rest);
+}
+
+// y[i] = elu(x[i]) for n entries.
+template <class V>
+void elu_entries(const float* x, float* y, Eigen::Index n) {
+  map_entries<V, &elu_vector<V>>(x, y, n);
 }
 
 // One value through the vector code (a scalar exponential would round differently).

@@ -9,6 +9,9 @@
 #include "ho2/ad/gemm.hpp"
 #include "layer_norm_rows.hpp"
 
+#include <cstdint>
+#include <vector>
+
 namespace ho2::detail {
 
 // Products below this many multiply-adds go to Eigen's kernels: packing costs more
@@ -19,6 +22,16 @@ inline constexpr Eigen::Index kNarrowCols = 16;
 inline constexpr Eigen::Index kShallowDepth = 4;
 // Below this many multiply-adds, one thread: a fork/join and the shared panel cost more.
 inline constexpr double kMinParallelMacs = 64.0 * kMinPackedMacs;
+
+// A cache-line aligned buffer of at least `floats` floats kept by the calling thread
+// (the narrow and shallow products' copies of B), its contents unspecified.
+inline float* thread_scratch(std::size_t floats) {
+  thread_local std::vector<float> buffer;
+  constexpr std::size_t kLine = 64 / sizeof(float);
+  if (buffer.size() < floats + kLine) buffer.resize(floats + kLine);
+  const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
+  return buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
+}
 
 // How a tile of C starts: overwritten, added to, or overwritten by bias + product.
 enum class Start { kStore, kAdd, kBias };

@@ -144,12 +144,7 @@ void finish_columns(const NarrowProduct<V>& p, Eigen::Index row, const float* bt
 // by the calling thread.
 template <class V>
 const float* transposed_b(const NarrowProduct<V>& p, int n, Eigen::Index depth, Eigen::Index kp) {
-  thread_local std::vector<float> buffer;
-  constexpr std::size_t kLine = 64 / sizeof(float);
-  const std::size_t need = std::size_t(n) * std::size_t(kp) + kLine;
-  if (buffer.size() < need) buffer.resize(need);
-  const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
-  float* bt = buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
+  float* bt = thread_scratch(std::size_t(n) * std::size_t(kp));
   for (int j = 0; j < n; ++j) {
     float* row = bt + j * kp;
     for (Eigen::Index k = 0; k < depth; ++k) row[k] = p.b_at(k, j);

@@ -101,12 +101,7 @@ void shallow_rows(const ShallowProduct<V>& p, Eigen::Index i) {
 // op(B) as depth rows of np floats (zero past n), cache-line aligned, kept by the
 // calling thread.
 const float* shallow_panel(MatrixView<const float> b, Op op_b, Eigen::Index depth, Eigen::Index n, Eigen::Index np) {
-  thread_local std::vector<float> buffer;
-  constexpr std::size_t kLine = 64 / sizeof(float);
-  const std::size_t need = std::size_t(depth) * std::size_t(np) + kLine;
-  if (buffer.size() < need) buffer.resize(need);
-  const auto address = reinterpret_cast<std::uintptr_t>(buffer.data());
-  float* panel = buffer.data() + ((64 - address % 64) % 64) / sizeof(float);
+  float* panel = thread_scratch(std::size_t(depth) * std::size_t(np));
   for (Eigen::Index k = 0; k < depth; ++k) {
     float* row = panel + k * np;
     for (Eigen::Index j = 0; j < n; ++j) row[j] = op_b == Op::kNone ? b.data[k * b.stride + j] : b.data[j * b.stride + k];

@@ -40,15 +40,24 @@ struct LayerNormVector {
     return V::sum_lanes(V::add(V::add(a0, a1), V::add(a2, a3)));
   }
 
+  // The summands of the mean and of the variance (named types rather than lambdas: a
+  // lambda's call operator would fall outside the instruction set's target region).
+  struct Value {
+    Reg operator()(Reg v, Mask) const { return v; }
+  };
+  struct SquaredDeviation {
+    Reg mean;
+    Reg operator()(Reg v, Mask k) const {
+      const Reg d = V::keep(V::sub(v, mean), k);
+      return V::mul(d, d);
+    }
+  };
+
   void statistics(Eigen::Index i) const {
     const float* row = b.x + i * b.cols;
     const float inv_cols = 1.0f / static_cast<float>(b.cols);
-    const float mean = row_sum(row, [](Reg v, Mask) { return v; }) * inv_cols;
-    const Reg m = V::set1(mean);
-    const float var = row_sum(row, [m](Reg v, Mask k) {
-                        const Reg d = V::keep(V::sub(v, m), k);
-                        return V::mul(d, d);
-                      }) * inv_cols;
+    const float mean = row_sum(row, Value{}) * inv_cols;
+    const float var = row_sum(row, SquaredDeviation{V::set1(mean)}) * inv_cols;
     b.stats[2 * i] = 1.0f / std::sqrt(var + b.eps);
     b.stats[2 * i + 1] = mean;
   }

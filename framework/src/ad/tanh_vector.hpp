@@ -6,7 +6,7 @@
 // the two give the same bits. Eigen's packet tanh would be as fast, but it exists
 // only for the instruction sets a file is compiled for, not under a target pragma, so
 // a portable build could not run it on a wider CPU.
-#include "gemm_kernels.hpp"
+#include "elu_vector.hpp"
 
 namespace ho2::detail {
 namespace {
@@ -33,14 +33,10 @@ template <class V>
   return V::div(V::mul(x, p), q);
 }
 
-// y[i] = tanh(x[i]) for n entries; the last, partial vector masked.
+// y[i] = tanh(x[i]) for n entries (elu_vector.hpp's map_entries).
 template <class V>
 void tanh_entries(const float* x, float* y, Eigen::Index n) {
-  Eigen::Index i = 0;
-  for (; i + V::kLanes <= n; i += V::kLanes) V::storeu(y + i, tanh_vector<V>(V::loadu(x + i)));
-  if (i == n) return;
-  const typename V::Mask rest = V::first(int(n - i));
-  V::store_masked(y + i, tanh_vector<V>(V::load_masked(x + i, rest)), rest);
+  map_entries<V, &tanh_vector<V>>(x, y, n);
 }
 
 }  // namespace
