@@ -5,7 +5,7 @@
 // full vectors unmasked, only its last, partial vector masked (masked stores ran at
 // about half speed even with every lane set): a 512 x 256 layer norm + tanh, run 20
 // times per E-step, took 46 us with Eigen's row expressions and 34 us with this code
-// on AVX-512.
+// on AVX-512 (both measured with Eigen's tanh, before tanh_vector.hpp).
 #include "layer_norm_rows.hpp"
 #include "tanh_vector.hpp"
 
